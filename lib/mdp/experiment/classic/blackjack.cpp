@@ -43,7 +43,7 @@ ExperimentInfo blackjack_info() {
       "the exact optimum of the blackjack MDP (policy iteration), which is checked against the "
       "book's π* first.";
   i.default_runs = kDefaultRuns;
-  i.typical_time = "about 8 s";
+  i.typical_time = "about 3 s";
   i.published = {{"π* (Figure 5.2)",
                   "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 "
                   "vs 2–6, 12 vs 4–6",

@@ -23,7 +23,7 @@ ExperimentInfo cartpole_info() {
       "moving-average return over 1000 episodes. `mdplab experiment cartpole --help` lists its "
       "own options (bins, episodes, ε, …).";
   i.default_runs = kDefaultRuns;
-  i.typical_time = "about 3 s";
+  i.typical_time = "about 1 s";
   i.published = {{"CartPole-v0 solved", "average return ≥ 195 over 100 consecutive episodes",
                   "text", "Gymnasium's CartPole-v0 reward threshold"}};
   i.run = [](const RunOptions& o) { return cartpole(o); };

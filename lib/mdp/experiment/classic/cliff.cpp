@@ -62,7 +62,7 @@ ExperimentInfo cliff_info() {
       "of rewards per episode (mean over runs, smoothed over 10 episodes), the level each "
       "settles at, and where their greedy policies walk.";
   i.default_runs = kDefaultRuns;
-  i.typical_time = "about 1 s";
+  i.typical_time = "about 0.1 s";
   i.published = {
       {"Sarsa's sum of rewards per episode", "about −25", "reading", "Example 6.6 graph, ±5"},
       {"Q-learning's sum of rewards per episode", "about −50", "reading", "Example 6.6 graph, ±8"},

@@ -39,7 +39,7 @@ ExperimentInfo dyna_maze_info() {
       "(plain Q-learning), 5 and 50 planning steps per real step, α = 0.1, ε = 0.1, Q = 0, for "
       "50 episodes: steps per episode, averaged over runs.";
   i.default_runs = kBookRuns;
-  i.typical_time = "about 1 s";
+  i.typical_time = "about 0.1 s";
   i.published = {{"shortest path", "14 steps", "exact", "Figure 8.2's axis"},
                  {"first episode", "about 1700 steps", "text", "Example 8.1"},
                  {"episodes to ε-optimal performance", "about 25 (n = 0), 5 (n = 5), 3 (n = 50)",

@@ -37,7 +37,7 @@ ExperimentInfo max_bias_info() {
       "at first; Double Q-learning's does not. ε-greedy ε = 0.1, α = 0.1, Q = 0, 300 episodes: "
       "the percentage of runs going left from A in each episode.";
   i.default_runs = kBookRuns;
-  i.typical_time = "about 2 s";
+  i.typical_time = "about 0.3 s";
   i.published = {
       {"left in episode 1 (both methods)", "50%", "exact", "all Q = 0, random ties"},
       {"left under the optimal ε-greedy policy", "5%", "exact", "ε/2, Figure 6.5"},

@@ -26,7 +26,7 @@ ExperimentInfo n_step_info() {
       "n-step TD for n = 1, 2, 4, …, 512 and α from 0 to 1: the RMS error over the 19 states at "
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
-  i.typical_time = "about 3 s";
+  i.typical_time = "about 2 s";
   i.published = {
       {"error at α = 0 (every n)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
       {"which n", "intermediate n perform best", "text", "§7.1"},

@@ -31,7 +31,7 @@ struct ExperimentInfo {
   /// Independent runs per configuration by default (the book's count, or what runs in
   /// reasonable time); 0 for the deterministic dynamic-programming experiments.
   int default_runs = 0;
-  /// Roughly how long the default run takes on 2 cores (documentation, not a promise).
+  /// Roughly how long the default run takes on 2 idle cores (documentation, not a promise).
   std::string typical_time;
   /// The published reference numbers its checks compare with.
   std::vector<PublishedValue> published;

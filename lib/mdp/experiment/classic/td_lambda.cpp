@@ -50,7 +50,7 @@ ExperimentInfo td_lambda_info() {
       "λ = 0 … 1 and α = 0 … 1, with n-step TD beside them: the RMS error over the 19 states at "
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
-  i.typical_time = "about 10 s";
+  i.typical_time = "about 3 s";
   i.published = {{"error at α = 0 (every λ)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
                  {"offline λ-return vs n-step TD", "slightly better at the best α and λ", "text",
                   "Figure 12.3 caption"},

@@ -43,7 +43,7 @@ ExperimentInfo td_vs_mc_info() {
       "after every episode (right graph), and one TD(0) run's estimates after 0, 1, 10 and 100 "
       "episodes against the true values 1/6 … 5/6 (left graph).";
   i.default_runs = kBookRuns;
-  i.typical_time = "under 1 s";
+  i.typical_time = "under 0.1 s";
   i.published = {
       {"RMS error before learning", "√(1/18) = 0.2357", "exact", "V = 0.5 vs 1/6 … 5/6"},
       {"estimates changed by the first episode", "one, by 0.05 (V(A) → 0.45)", "exact",
