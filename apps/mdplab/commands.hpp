@@ -13,6 +13,8 @@ void add_learn_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_tour_command(CLI::App& app);
 void add_pendulum_command(CLI::App& app);
+// `experiment` first: `cartpole` adds itself to it as a subcommand with its own options.
+void add_experiment_command(CLI::App& app);
 void add_experiment_cartpole_command(CLI::App& app);
 
 }  // namespace mdplab

@@ -188,7 +188,9 @@ std::optional<std::string> unused_reason(const mdp::AlgorithmInfo& info, const s
     return std::string(prediction ? "a prediction method follows the given --policy"
                                   : "it explores by exploring starts and then acts greedily");
   if (flag == "--lambda" && !info.uses_lambda)
-    return std::string("only td-lambda, true-online-td-lambda, sarsa-lambda and q-lambda do");
+    return std::string(
+        "only offline-lambda-return, td-lambda, true-online-td-lambda, sarsa-lambda and q-lambda "
+        "do");
   if (flag == "--n" && !info.uses_n) return std::string("only td-n and sarsa-n do");
   if (flag == "--planning" && !info.uses_planning) return std::string("only dyna-q plans");
   if (flag == "--dyna-model" && !info.uses_planning) return std::string("only dyna-q has a model");

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   mdplab::add_compare_command(app);
   mdplab::add_tour_command(app);
   mdplab::add_pendulum_command(app);
+  mdplab::add_experiment_command(app);  // before cartpole, which joins it as a subcommand
   mdplab::add_experiment_cartpole_command(app);
   mdplab::install_interrupt_handler();
   try {
