@@ -10,5 +10,6 @@ void add_problems_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_learn_command(CLI::App& app);
+void add_walkthrough_command(CLI::App& app);
 
 }  // namespace mdplab

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   mdplab::add_export_command(app);
   mdplab::add_evaluate_command(app);
   mdplab::add_learn_command(app);
+  mdplab::add_walkthrough_command(app);
   mdplab::install_interrupt_handler();
   try {
     app.parse(argc, argv);

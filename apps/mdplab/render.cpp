@@ -120,7 +120,7 @@ RenderStyle detect_render_style() {
 std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
                         const std::vector<double>& value,
                         const std::vector<std::vector<mdp::RowIndex>>& optimal,
-                        const RenderStyle& st) {
+                        const RenderStyle& st, const std::string& policy_title) {
   const auto cell = [&](int r, int c) { return static_cast<std::size_t>(r * g.cols + c); };
   auto shows_value = [&](char kind, mdp::StateIndex s) {
     return s >= 0 && !(m.is_terminal(s) && (kind == 'G' || kind == 'H'));
@@ -253,7 +253,7 @@ std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
   out += footer(vw, true);
   if (!has_policy) return out;
 
-  out += "\nPolicy (every optimal action)\n";
+  out += "\n" + policy_title + "\n";
   for (int r = 0; r < g.rows; ++r) {
     out += row_label(r);
     for (int c = 0; c < g.cols; ++c) {

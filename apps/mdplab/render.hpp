@@ -29,11 +29,13 @@ RenderStyle detect_render_style();
 
 /// The value table and policy of a grid problem as text. `value` is in maximisation form
 /// (shown in the user's terms); `optimal` holds, for every state, its optimal rows (empty for
-/// terminal states).
+/// terminal states). `policy_title` heads the arrows (a walkthrough drawing only a greedy path
+/// says so).
 std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& grid,
                         const std::vector<double>& value,
                         const std::vector<std::vector<mdp::RowIndex>>& optimal,
-                        const RenderStyle& style);
+                        const RenderStyle& style,
+                        const std::string& policy_title = "Policy (every optimal action)");
 
 /// `mdplab solve --render`: draws the solution of a grid problem to `out`, or says that the
 /// model has no grid layout. The policy shows every action that `mdp::optimal_actions` returns
