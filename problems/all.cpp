@@ -7,6 +7,7 @@
 #include "problems/gamblers.hpp"
 #include "problems/gridworld.hpp"
 #include "problems/max_bias.hpp"
+#include "problems/pendulum_model.hpp"
 #include "problems/random_mdp.hpp"
 #include "problems/random_walk.hpp"
 #include "problems/recycling_robot.hpp"
@@ -26,6 +27,7 @@ void register_all_problems() {
   register_blackjack();
   register_max_bias();
   register_random_mdp();
+  register_pendulum();
 }
 
 }  // namespace mdp::problems
