@@ -35,10 +35,7 @@ UnvisitedPolicy pendulum_unvisited_policy(const PendulumTask& task) {
   return UnvisitedPolicy::pessimistic();
 }
 
-PendulumModel learn_pendulum_model_uniform(const PendulumTask& task,
-                                           const PendulumModelOptions& options) {
-  task.validate();
-  ModelLearner learner(task.model_space());
+CellSampler pendulum_cell_sampler(const PendulumTask& task) {
   CellSampler sampler;
   sampler.dimension = 2;
   sampler.sample_state = [&task](StateIndex cell, Rng& rng, std::span<double> x) {
@@ -52,6 +49,14 @@ PendulumModel learn_pendulum_model_uniform(const PendulumTask& task,
     const StateIndex cell = task.model_cell_of(next);
     return SampledStep{task.reward(next, cell), cell};
   };
+  return sampler;
+}
+
+PendulumModel learn_pendulum_model_uniform(const PendulumTask& task,
+                                           const PendulumModelOptions& options) {
+  task.validate();
+  ModelLearner learner(task.model_space());
+  const CellSampler sampler = pendulum_cell_sampler(task);
   CellSamplingOptions so;
   so.samples_per_pair = options.samples;
   so.seed = options.seed;

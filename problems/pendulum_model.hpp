@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mdp/model/policy.hpp"
+#include "mdp/sysid/cell_sampling.hpp"
 #include "mdp/sysid/model_learner.hpp"
 #include "problems/pendulum_task.hpp"
 
@@ -46,6 +47,12 @@ struct PendulumModel {
 /// The unvisited-pair rule used for `task`: → FAIL with the failure reward (balance), a
 /// pessimistic self-loop with the smallest observed reward (swing-up).
 UnvisitedPolicy pendulum_unvisited_policy(const PendulumTask& task);
+
+/// The pendulum seen through its cells, as the uniform-in-cell design samples it: a state drawn
+/// uniformly in the cell (`task.sample_in_cell`), one noisy step of `task.simulator` under the
+/// action's force, and the successor's model cell with the task's reward. `task` must outlive
+/// the sampler.
+CellSampler pendulum_cell_sampler(const PendulumTask& task);
 
 /// The uniform-in-cell design on `task.simulator` (which may be a fitted plant rather than
 /// the true one). Parallel over (cell, force) pairs; the result does not depend on the number

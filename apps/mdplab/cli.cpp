@@ -192,9 +192,16 @@ std::string num(double x, int precision) {
 std::string table(const std::vector<std::vector<std::string>>& rows) {
   std::vector<std::size_t> width;
   auto display_width = [](const std::string& s) {
-    // Count UTF-8 code points, not bytes, so arrows and box characters align.
+    // Count UTF-8 code points, not bytes, so arrows and box characters align; combining
+    // diacritics (U+0300–U+036F, as in P̂) take no column of their own.
     std::size_t n = 0;
-    for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      const bool combining =
+          i + 1 < s.size() &&
+          (c == 0xCC || (c == 0xCD && static_cast<unsigned char>(s[i + 1]) <= 0xAF));
+      n += (c & 0xC0) != 0x80 && !combining;
+    }
     return n;
   };
   for (const auto& row : rows)

@@ -16,6 +16,7 @@ void add_walkthrough_command(CLI::App& app) {
   add_monte_carlo_walkthrough(*cmd);
   add_td0_walkthrough(*cmd);
   add_sarsa_vs_q_walkthrough(*cmd);
+  add_learned_model_walkthrough(*cmd);
   cmd->footer(
       "Every walkthrough takes --steps K (show the first K steps), --format json (the same "
       "numbers as data) and --no-pager. On a terminal the text is paged: through $PAGER when it "

@@ -42,8 +42,15 @@ std::string factor(double x, int precision) {
 }
 
 std::size_t text_width(const std::string& s) {
+  // Code points, without the combining diacritics U+0300–U+036F (the hat of P̂).
   std::size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const bool combining =
+        i + 1 < s.size() &&
+        (c == 0xCC || (c == 0xCD && static_cast<unsigned char>(s[i + 1]) <= 0xAF));
+    n += (c & 0xC0) != 0x80 && !combining;
+  }
   return n;
 }
 

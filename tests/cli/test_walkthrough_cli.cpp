@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "support/run.hpp"
@@ -94,8 +95,8 @@ TEST_CASE("walkthrough value-iteration follows the problem parameters", "[cli][w
   // r_wait = 3 makes waiting best everywhere from the start: sweep 1 gives V(high) = 3
   // (search 2 < wait 3) and V(low) = 3, so Δ = (3, 3) has span 0 and value iteration stops at
   // once: the MacQueen bounds 3 + 0.9/0.1·3 = 30 are V* = 3/(1 − 0.9) exactly.
-  const auto j = run_json({"value-iteration", "--problem", "recycling-robot:r_wait=3",
-                           "--epsilon", "1e-3"});
+  const auto j =
+      run_json({"value-iteration", "--problem", "recycling-robot:r_wait=3", "--epsilon", "1e-3"});
   CHECK(j["sweeps"]["total"] == 1);
   CHECK(j["sweeps"]["steps"][0]["after"]["high"].get<double>() == Approx(3.0));
   CHECK(j["sweeps"]["steps"][0]["span"].get<double>() == 0.0);
@@ -133,8 +134,7 @@ TEST_CASE("walkthrough policy-iteration solves the first 2x2 system as by hand",
   CHECK(e1["value"]["low"].get<double>() == Approx(10.0).epsilon(1e-13));
   CHECK(e1["evaluation"]["method"] == "direct");
   // Improvement from v_π: recharge 0.9·15.263 = 13.737 beats wait 10 in low.
-  CHECK(action(e1["improvement"][1], "recharge")["q"].get<double>() ==
-        Approx(0.9 * 2.9 / 0.19));
+  CHECK(action(e1["improvement"][1], "recharge")["q"].get<double>() == Approx(0.9 * 2.9 / 0.19));
   CHECK(e1["changed"] == nlohmann::json::array({"low"}));
   CHECK(e1["improved"]["low"] == "recharge");
   // Then v = (2/0.109, 1.8/0.109), stable.
@@ -269,12 +269,59 @@ TEST_CASE("walkthrough sarsa-vs-q narrates the real learners and finds the book'
   CHECK(j["setup"]["narrated_episode"].get<int>() >= 100);
 
   // The first episode, from zero values: the first update is Q(r3c0, A) ← 0 + 0.5·(−1 − 0).
-  const auto one = run_json({"sarsa-vs-q", "--narrate", "1", "--episodes", "10", "--runs", "2",
-                             "--steps", "3"});
+  const auto one =
+      run_json({"sarsa-vs-q", "--narrate", "1", "--episodes", "10", "--runs", "2", "--steps", "3"});
   const auto& s0 = one["sarsa"]["steps"][0];
   CHECK(s0["state"] == "r3c0");
   CHECK(s0["old"].get<double>() == 0.0);
   CHECK(s0["new"].get<double>() == 0.5 * s0["target"].get<double>());
   CHECK(one["sarsa"]["shown"] == 3);
   CHECK(one["sarsa"]["total"] == one["sarsa"]["summary"]["length"]);
+}
+
+TEST_CASE("walkthrough learned-model turns samples into counts and P-hat and flies the policy",
+          "[cli][walkthrough][pendulum]") {
+  const auto j = run_json({"learned-model"});
+  CHECK(j["setup"]["states"] == 56);  // 11 × 5 cells + FAIL
+  const auto& pairs = j["pairs"]["steps"];
+  REQUIRE(pairs.size() == 165);  // 55 cells × 3 forces
+  for (const auto& p : pairs) {
+    // P̂ = n/N and R̂ = the mean reward of the samples that went there, recomputed here from
+    // the samples themselves.
+    std::map<std::string, int> n;
+    std::map<std::string, double> sum;
+    for (const auto& s : p["samples"]) {
+      ++n[s["next"].get<std::string>()];
+      sum[s["next"].get<std::string>()] += s["reward"].get<double>();
+    }
+    REQUIRE(p["samples"].size() == 20);
+    CHECK(p["counts"].size() == n.size());
+    double expected = 0.0;
+    for (const auto& [next, count] : n) {
+      CHECK(p["counts"][next] == count);
+      CHECK(p["p_hat"][next].get<double>() == Approx(count / 20.0));
+      CHECK(p["r_hat"][next].get<double>() == Approx(sum[next] / count));
+      expected += sum[next] / 20.0;
+    }
+    CHECK(p["expected_reward"].get<double>() == Approx(expected));
+  }
+  const auto& r = j["result"];
+  CHECK(r["transitions"] == 165 * 20);
+  CHECK(r["unvisited_rows"] == 0);
+  CHECK(r["solution"]["error_bound"].get<double>() < 1e-9);
+  // Tilted right (θ > 0) and falling further right, the policy pushes with +50 N, which
+  // drives θ back (a positive force turns the pole anticlockwise); and the mirror image.
+  CHECK(r["solution"]["policy"]["th1_w1"] == "F50");
+  CHECK(r["solution"]["policy"]["th-1_w-1"] == "F-50");
+  // On the true noisy plant: 20 flights of 300 s. Measured with 50 flights at seeds 1–7, the
+  // 11 × 5 model's policy stayed up in 347 of 350 (the worst seed 47/50), so 18 of 20 leaves
+  // room for a changed random stream. With no force the pole falls within about a second.
+  CHECK(r["flights"]["policy"]["successes"].get<int>() >= 18);
+  CHECK(r["flights"]["no_force"]["successes"] == 0);
+  CHECK(r["flights"]["no_force"]["mean_seconds_up"].get<double>() < 5.0);
+  // --cell narrates only the pairs of one cell.
+  const auto c = run_json({"learned-model", "--cell", "th0_w0", "--samples", "5"});
+  REQUIRE(c["pairs"]["steps"].size() == 3);
+  CHECK(c["pairs"]["steps"][0]["cell"] == "th0_w0");
+  CHECK(c["pairs"]["steps"][0]["samples"].size() == 5);
 }

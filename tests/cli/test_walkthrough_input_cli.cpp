@@ -99,9 +99,9 @@ TEST_CASE("walkthrough rejects malformed episodes with the file and line", "[cli
     std::string line, message;
   };
   const std::vector<Case> cases{
-      {"A,-2,B", "an episode is state,reward"},              // odd: ends with a state
+      {"A,-2,B", "an episode is state,reward"},  // odd: ends with a state
       {"A,-2,-2,+3", "field 3 is '-2', a number where a state name was expected"},
-      {"A,x,B,+1", "field 2 is 'x', not a number"},          // reward is not a number
+      {"A,x,B,+1", "field 2 is 'x', not a number"},  // reward is not a number
       {"A,-2,terminal,+1", "field 3: 'terminal' is reserved"},
       {"A,-2,,+1", "field 3 is empty"},
       {"A", "an episode is state,reward"},
@@ -128,8 +128,10 @@ TEST_CASE("walkthrough rejects malformed episodes with the file and line", "[cli
   check_one_line_error(mdptest::run_mdplab({"walkthrough", "monte-carlo", good, "--gamma", "0"}),
                        "--gamma must be in (0, 1]");
   // A Unicode minus, as the book prints it, is a minus.
-  const auto u = mdptest::run_mdplab(
-      {"walkthrough", "monte-carlo", "A,\xE2\x88\x92" "2,B,+3", "--format", "json"});
+  const auto u = mdptest::run_mdplab({"walkthrough", "monte-carlo",
+                                      "A,\xE2\x88\x92"
+                                      "2,B,+3",
+                                      "--format", "json"});
   CHECK(u.exit_code == 0);
   CHECK(u.out.find("\"G\": 1.0") != std::string::npos);
 }
@@ -146,9 +148,9 @@ TEST_CASE("walkthrough td0 rejects malformed transitions with the file and line"
                        "argument 1 'terminal,+3,A': field 1: 'terminal' is reserved");
   check_one_line_error(mdptest::run_mdplab({"walkthrough", "td0", "A,1,B", "--alpha", "1.5"}),
                        "--alpha must be in (0, 1]");
-  check_one_line_error(mdptest::run_mdplab({"walkthrough", "value-iteration", "--problem",
-                                            "cliff-walk"}),
-                       "the walkthroughs of value and policy iteration use discounted models");
+  check_one_line_error(
+      mdptest::run_mdplab({"walkthrough", "value-iteration", "--problem", "cliff-walk"}),
+      "the walkthroughs of value and policy iteration use discounted models");
   check_one_line_error(
       mdptest::run_mdplab({"walkthrough", "value-iteration", "--problem", "random:states=80"}),
       "a walkthrough writes out every backup");
@@ -166,8 +168,8 @@ TEST_CASE("walkthrough help documents the input formats", "[cli][walkthrough]") 
   CHECK(td.out.find("S,R,S'") != std::string::npos);
   CHECK(td.out.find("terminal") != std::string::npos);
   const auto all = mdptest::run_mdplab({"walkthrough", "--help"});
-  for (const char* name : {"value-iteration", "policy-iteration", "monte-carlo", "td0",
-                           "sarsa-vs-q"})
+  for (const char* name :
+       {"value-iteration", "policy-iteration", "monte-carlo", "td0", "sarsa-vs-q"})
     CHECK(all.out.find(name) != std::string::npos);
 }
 
@@ -224,4 +226,12 @@ TEST_CASE("walkthrough pages through PAGER or pauses on a terminal", "[cli][walk
   const auto np = run_on_pty({"walkthrough", "td0", "--no-pager"}, "", std::nullopt);
   CHECK(np.out.find("After 3 updates") != std::string::npos);
   CHECK(np.out.find("-- Enter: next") == std::string::npos);
+}
+
+TEST_CASE("walkthrough learned-model refuses a bad grid or cell", "[cli][walkthrough]") {
+  check_one_line_error(mdptest::run_mdplab({"walkthrough", "learned-model", "--cell", "th9_w0"}),
+                       "--cell: 'th9_w0' is not a cell of this grid");
+  check_one_line_error(mdptest::run_mdplab({"walkthrough", "learned-model", "--angle-cells", "63",
+                                            "--velocity-cells", "21"}),
+                       "a walkthrough writes out every (cell, force)");
 }
