@@ -16,5 +16,6 @@ void add_pendulum_command(CLI::App& app);
 // `experiment` first: `cartpole` adds itself to it as a subcommand with its own options.
 void add_experiment_command(CLI::App& app);
 void add_experiment_cartpole_command(CLI::App& app);
+void add_walkthrough_command(CLI::App& app);
 
 }  // namespace mdplab
