@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
+#include "pendulum_json.hpp"
 #include "problems/pendulum_study.hpp"
 
 namespace mdplab {
@@ -126,7 +127,9 @@ nlohmann::json learner_json(const mdp::problems::QLambdaResult& q, bool balance)
   return qj;
 }
 
-nlohmann::json result_json(const mdp::problems::PendulumStudyResult& r) {
+}  // namespace
+
+nlohmann::json pendulum_result_json(const mdp::problems::PendulumStudyResult& r) {
   const bool balance = r.task.kind == PendulumTaskKind::balance;
   const auto& mb = r.model;
   nlohmann::json j;
@@ -224,6 +227,8 @@ nlohmann::json result_json(const mdp::problems::PendulumStudyResult& r) {
   }
   return j;
 }
+
+namespace {
 
 void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs& a) {
   const bool balance = r.task.kind == PendulumTaskKind::balance;
@@ -446,7 +451,7 @@ void run_pendulum(const PendulumArgs& a) {
   const auto r = mdp::problems::run_pendulum_study(o);
   progress.clear();
   if (a.format == Format::json)
-    std::cout << result_json(r).dump(2) << '\n';
+    std::cout << pendulum_result_json(r).dump(2) << '\n';
   else
     print_text(r, a);
   if (r.partial) exit_code() = kExitInterrupted;

@@ -1,14 +1,17 @@
 // mdplab tour: the first thing a new user runs. Three classic problems, each solved exactly and
-// then learnt by model-free learners that are measured against the exact answer — with the
-// commands that go deeper.
+// then learnt by model-free learners that are measured against the exact answer, and the
+// pendulum, whose exact solve is of a model learned from its simulator — with the commands that
+// go deeper.
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "cli.hpp"
@@ -18,6 +21,8 @@
 #include "mdp/model/error.hpp"
 #include "mdp/util/stopwatch.hpp"
 #include "render.hpp"
+#include "tour_pendulum.hpp"
+#include "tour_text.hpp"
 
 namespace mdplab {
 
@@ -30,62 +35,6 @@ struct TourArgs {
   Format format = Format::text;
   CLI::App* app = nullptr;  // the whole tool, to point only at commands it has
 };
-
-// Terminal styling: bold coloured headings and dim asides, on a terminal only.
-struct Style {
-  bool color = false;
-  bool utf8 = true;
-  std::string heading(const std::string& s) const {
-    return color ? "\033[1;36m" + s + "\033[0m" : s;
-  }
-  std::string bold(const std::string& s) const { return color ? "\033[1m" + s + "\033[0m" : s; }
-  std::string dim(const std::string& s) const { return color ? "\033[2m" + s + "\033[0m" : s; }
-  std::string rule(std::size_t n, bool heavy) const {
-    std::string out;
-    for (std::size_t i = 0; i < n; ++i) out += utf8 ? (heavy ? "━" : "─") : (heavy ? "=" : "-");
-    return out;
-  }
-};
-
-std::size_t text_width(const std::string& s) {
-  std::size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-  return n;
-}
-
-// Fills `text` into lines of at most `width` columns, each starting with `indent`.
-std::string wrap(const std::string& text, std::size_t width = 88, const std::string& indent = "") {
-  std::string out, line = indent;
-  std::size_t from = 0;
-  bool first = true;
-  while (from < text.size()) {
-    std::size_t to = text.find(' ', from);
-    if (to == std::string::npos) to = text.size();
-    const std::string word = text.substr(from, to - from);
-    from = to + 1;
-    if (word.empty()) continue;
-    if (!first && text_width(line) + 1 + text_width(word) > width) {
-      out += line + "\n";
-      line = indent + word;
-    } else {
-      line += (first ? "" : " ") + word;
-    }
-    first = false;
-  }
-  return out + line + "\n";
-}
-
-std::string indent_block(const std::string& block, const std::string& pad = "  ") {
-  std::string out;
-  std::size_t from = 0;
-  while (from < block.size()) {
-    const std::size_t nl = std::min(block.find('\n', from), block.size());
-    const std::string line = block.substr(from, nl - from);
-    out += (line.empty() ? "" : pad) + line + "\n";
-    from = nl + 1;
-  }
-  return out;
-}
 
 // One section of the tour: a problem, the learners compared on it, and how to tell the story.
 struct Section {
@@ -350,11 +299,8 @@ std::vector<Section> sections() {
     out.push_back(std::move(s));
   }
 
-  // HOOK (issue 7, the pendulum): when the pendulum problems land on main (branch `pendulum`:
-  // problems/pendulum_study.hpp, `mdp::problems::run_pendulum_study`), add a fourth Section
-  // here — learn the tabular model from the simulator, solve it exactly, fly the greedy policy
-  // on the true simulator beside Q(λ) trained on the simulator directly — and point at
-  // `mdplab pendulum`. Until then the tour has three sections and prints nothing about it.
+  // 4. The pendulum has no P to read, only a simulator: it is its own kind of section
+  // (tour_pendulum.cpp), run after these.
 
   return out;
 }
@@ -431,6 +377,10 @@ void run_tour(const TourArgs& a) {
   const std::vector<Section> all = sections();
   std::vector<SectionResult> done;
   bool partial = false;
+  const std::size_t total = all.size() + 1;  // and the pendulum
+  // The pendulum's flights and model sampling, and the solvers' sweeps, run on OpenMP: hold
+  // them to --threads too (their results do not depend on it either).
+  if (a.threads > 0) omp_set_num_threads(a.threads);
 
   if (a.format == Format::text) {
     const std::string title = "mdplab tour";
@@ -442,7 +392,8 @@ void run_tour(const TourArgs& a) {
         "and runs the model-free learners of Sutton & Barto's Reinforcement Learning (2nd ed.) "
         "against those exact answers. Three classic problems follow. Each is solved exactly "
         "first; then learners that see only sampled transitions are trained many times from "
-        "one seed, and measured against the exact answer.");
+        "one seed, and measured against the exact answer. Last, the pendulum on a cart, where "
+        "there is no model to solve until one is learned from a simulator.");
   }
 
   for (std::size_t i = 0; i < all.size() && !partial; ++i) {
@@ -464,7 +415,7 @@ void run_tour(const TourArgs& a) {
     setup.seed = a.seed;
     setup.threads = a.threads;
     setup.checkpoints = a.quick ? s.quick_checkpoints : s.checkpoints;
-    Progress progress(fmt::format("tour {}/{} {}", i + 1, all.size(), s.id));
+    Progress progress(fmt::format("tour {}/{} {}", i + 1, total, s.id));
     r.study = run_study(std::move(setup), [&](std::int64_t d, std::int64_t t) {
       progress.update(static_cast<double>(d), static_cast<double>(t));
       return !interrupted();
@@ -475,6 +426,24 @@ void run_tour(const TourArgs& a) {
     r.deeper = deeper_commands(s, r.study, a.app);
     if (a.format == Format::text) print_section(r, i, a, style);
     done.push_back(std::move(r));
+  }
+
+  std::optional<TourPendulum> pendulum;
+  if (!partial) {
+    Progress progress(fmt::format("tour {}/{} pendulum", total, total));
+    pendulum = run_tour_pendulum(
+        {a.quick, a.seed},
+        [&](const std::string& stage, std::int64_t d, std::int64_t t) {
+          if (t > 0)
+            progress.update(static_cast<double>(d), static_cast<double>(t), stage);
+          else
+            progress.update(fmt::format("{}: {}", stage, d));
+          return !interrupted();
+        },
+        [&](const std::string& name) { return has_command(a.app, name); });
+    progress.clear();
+    partial = pendulum->partial;
+    if (a.format == Format::text) std::cout << tour_pendulum_text(*pendulum, all.size(), style);
   }
 
   std::vector<std::string> next{"mdplab problems", "mdplab solve --problem car-rental --render",
@@ -504,6 +473,7 @@ void run_tour(const TourArgs& a) {
       s["comparison"] = study_json(r.study);
       secs.push_back(s);
     }
+    if (pendulum) secs.push_back(tour_pendulum_json(*pendulum));
     j["sections"] = secs;
     j["next"] = next;
     j["seconds"] = clock.seconds();
@@ -533,7 +503,8 @@ void add_tour_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "tour",
       "Start here: the recycling robot, the 4×4 gridworld and the cliff walk, each solved "
-      "exactly, then learnt by model-free learners measured against the exact answer");
+      "exactly, then learnt by model-free learners measured against the exact answer; and the "
+      "pendulum, solved exactly from a model learned from its simulator, beside Q(lambda)");
   cmd->add_flag("--quick", args->quick, "Fewer runs and episodes (a few seconds; for tests)");
   cmd->add_option("--seed,-s", args->seed, "The seed of every run")->default_val(0);
   cmd->add_option("--threads,-j", args->threads,
