@@ -139,9 +139,15 @@ std::vector<std::string> findings(const TourPendulum& p) {
     b += fmt::format(
         ", and it starts from Q = 0, optimistic when every reward is ≤ 0, so it explores: "
         "{} greedy policy fell in every check flight for the first {} episodes",
-        q.size() > 1 ? "learner 1's" : "its", zero_until);
+        p.options.q_learners > 1 ? "learner 1's" : "its", zero_until);
   b += ". ";
-  if (sum.reached > 0) {
+  if (sum.partial) {
+    b += fmt::format(
+        "It was interrupted after {} episodes ({} training transitions) of learner {} of {}, "
+        "with {} learner{} at the bar of {} so far.",
+        q.back().episodes, thousands(q.back().transitions), q.size(), p.options.q_learners,
+        sum.reached, sum.reached == 1 ? "" : "s", pct(target));
+  } else if (sum.reached > 0) {
     b += fmt::format(
         "{} of {} learner{} reached the bar of {} after a median of {} training transitions "
         "({} episodes; its quick checks flew another {} in all)",
@@ -287,7 +293,7 @@ std::string tour_pendulum_text(const TourPendulum& p, std::size_t index, const S
   for (std::size_t i = 0; i < q.size(); ++i) {
     const auto& r = q[i];
     const bool done = r.flight.flights > 0;
-    rows.push_back({q.size() > 1 ? fmt::format("Q(λ), learner {}", i + 1) : "Q(λ)",
+    rows.push_back({p.options.q_learners > 1 ? fmt::format("Q(λ), learner {}", i + 1) : "Q(λ)",
                     fmt::format("{} in {} episodes", thousands(r.transitions), r.episodes), "—",
                     done ? fmt::format("{}/{}", r.flight.successes, r.flight.flights) : "—",
                     done ? theta_text(r.flight) : "—"});

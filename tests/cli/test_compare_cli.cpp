@@ -265,22 +265,169 @@ TEST_CASE("mdplab tour --quick visits every problem", "[cli][tour]") {
        {"recycling robot", "4×4 gridworld", "cliff walk", "Example 3.3", "Example 4.1",
         "Example 6.6", "Solved exactly by policy iteration", "Solved exactly by policy evaluation",
         "RMS error of Q against Q*", "Online return per episode",
-        "mdplab compare --problem cliff-walk", "Where next"})
+        "mdplab compare --problem cliff-walk", "Where next", "4 · The pendulum on a cart",
+        "solved exactly by value iteration", "mdplab pendulum --seed 0"})
     CHECK(r.out.find(what) != std::string::npos);
   CHECK(r.out.find("\033[") == std::string::npos);  // no colour when piped
   CHECK(r.err.empty());                             // no progress bar either
   const auto j = run_mdplab({"tour", "--quick", "--format", "json"});
   REQUIRE(j.exit_code == 0);
   const auto doc = nlohmann::json::parse(j.out);
-  REQUIRE(doc["sections"].size() == 3);
+  REQUIRE(doc["sections"].size() == 4);
   CHECK(doc["sections"][0]["id"] == "recycling-robot");
   CHECK(doc["sections"][1]["id"] == "gridworld");
   CHECK(doc["sections"][2]["id"] == "cliff-walk");
-  for (const auto& s : doc["sections"]) {
+  CHECK(doc["sections"][3]["id"] == "pendulum");
+  for (int i = 0; i < 3; ++i) {
+    const auto& s = doc["sections"][i];
     CHECK(s["findings"].size() >= 1);
     CHECK(s["deeper"][0].get<std::string>().rfind("mdplab compare ", 0) == 0);
     CHECK(s["comparison"]["learners"].size() == 3);
   }
   CHECK(doc["sections"][2]["comparison"]["exact"]["start_value"].get<double>() == Approx(-13.0));
   CHECK(doc["quick"] == true);
+}
+
+namespace {
+
+// The tour's JSON without what depends on the machine: times (and the exact-solve lines,
+// which quote them) and thread counts.
+nlohmann::json without_timing(const nlohmann::json& j) {
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : j) out.push_back(without_timing(x));
+    return out;
+  }
+  if (!j.is_object()) return j;
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [k, v] : j.items()) {
+    const bool timing = k == "seconds" || k == "threads" || k == "exact" ||
+                        (k.size() > 8 && k.compare(k.size() - 8, 8, "_seconds") == 0);
+    if (!timing) out[k] = without_timing(v);
+  }
+  return out;
+}
+
+std::vector<std::string> split_words(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("mdplab tour's pendulum section learns solves and flies", "[cli][tour][pendulum]") {
+  const auto r = run_mdplab({"tour", "--quick", "--format", "json"});
+  REQUIRE(r.exit_code == 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  REQUIRE(doc["sections"].size() == 4);
+  const auto& p = doc["sections"][3];
+  CHECK(p["partial"] == false);
+  CHECK(p["findings"].size() == 2);
+  const double epsilon = p["epsilon"].get<double>();
+  REQUIRE(p["models"].size() >= 2);
+  std::int64_t last_samples = 0;
+  for (const auto& m : p["models"]) {
+    const std::int64_t n = m["samples"].get<std::int64_t>();
+    CHECK(n > last_samples);  // N ascending
+    last_samples = n;
+    // The balance grid of the notes: 63 angle × 21 velocity cells and FAIL; FAIL is terminal,
+    // every cell offers each of the 5 forces.
+    CHECK(m["task"] == "pendulum-balance");
+    CHECK(m["states"] == 63 * 21 + 1);
+    CHECK(m["actions"] == 5);
+    CHECK(m["rows"] == 63 * 21 * 5);
+    // Uniform-in-cell sampling draws exactly N successors per row …
+    const std::int64_t rows = m["rows"].get<std::int64_t>();
+    CHECK(m["transitions_sampled"].get<std::int64_t>() == rows * n);
+    // … so P̂ has at least one and at most N nonzeros per row (N = 1: exactly one).
+    const std::int64_t nnz = m["nonzeros"].get<std::int64_t>();
+    CHECK(nnz >= rows);
+    CHECK(nnz <= rows * n);
+    if (n == 1) CHECK(nnz == rows);
+    CHECK(m["unvisited_rows"] == 0);
+    // The exact solve certifies what it was asked to.
+    CHECK(m["method"] == "vi");
+    CHECK(m["iterations"].get<int>() > 0);
+    CHECK(m["error_bound"].get<double>() >= 0.0);
+    CHECK(m["error_bound"].get<double>() < epsilon);
+    CHECK(m["discount"].get<double>() == Approx(0.99));
+    const auto& f = m["flight"];
+    CHECK(f["flights"] == 20);
+    CHECK(f["seconds_per_flight"].get<double>() == Approx(30.0));
+    const double rate = f["success_rate"].get<double>();
+    CHECK(rate >= 0.0);
+    CHECK(rate <= 1.0);
+    CHECK(rate == Approx(f["successes"].get<double>() / 20.0));
+    CHECK(m["success_rate"].get<double>() == rate);
+    // The quad reward is −(θ/(π/2))² per step: in [−1, 0] while up.
+    CHECK(f["mean_reward_per_step"].get<double>() <= 0.0);
+  }
+  // Q(λ) ran once, beside the last model, within its budget.
+  const auto& settings = p["q_lambda_settings"];
+  const auto& q = p["models"].back()["q_lambda"];
+  REQUIRE(q["per_learner"].size() == settings["learners"].get<std::size_t>());
+  for (const auto& l : q["per_learner"]) {
+    const std::int64_t episodes = l["episodes"].get<std::int64_t>();
+    CHECK(episodes >= 1);
+    CHECK(episodes <= settings["max_episodes"].get<std::int64_t>());
+    CHECK(l["transitions_sampled"].get<std::int64_t>() >= episodes);  // ≥ 1 step an episode
+    const double rate = l["flight"]["success_rate"].get<double>();
+    CHECK(rate >= 0.0);
+    CHECK(rate <= 1.0);
+    for (const auto& c : l["curve"]) {
+      CHECK(c["episodes"].get<std::int64_t>() % settings["check_every"].get<std::int64_t>() == 0);
+      CHECK(c["success"].get<double>() >= 0.0);
+      CHECK(c["success"].get<double>() <= 1.0);
+    }
+  }
+  for (std::size_t i = 0; i + 1 < p["models"].size(); ++i)
+    CHECK_FALSE(p["models"][i].contains("q_lambda"));
+
+  // "Go deeper" is a real command line, and it reproduces the section's last model and Q(λ).
+  REQUIRE(p["deeper"].size() >= 1);
+  auto argv = split_words(p["deeper"][0].get<std::string>());
+  REQUIRE(argv.size() >= 2);
+  CHECK(argv[0] == "mdplab");
+  CHECK(argv[1] == "pendulum");
+  argv.erase(argv.begin());
+  argv.insert(argv.end(), {"--format", "json"});
+  const auto deeper = run_mdplab(argv);
+  REQUIRE(deeper.exit_code == 0);
+  auto mine = without_timing(p["models"].back());
+  mine.erase("samples");
+  CHECK(without_timing(nlohmann::json::parse(deeper.out)) == mine);
+}
+
+TEST_CASE("mdplab tour gives the same numbers for any thread count", "[cli][tour]") {
+  const auto one = run_mdplab({"tour", "--quick", "--threads", "1", "--format", "json"});
+  const auto two = run_mdplab({"tour", "--quick", "--threads", "2", "--format", "json"});
+  REQUIRE(one.exit_code == 0);
+  REQUIRE(two.exit_code == 0);
+  const auto a = without_timing(nlohmann::json::parse(one.out));
+  const auto b = without_timing(nlohmann::json::parse(two.out));
+  REQUIRE(a["sections"].size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(a["sections"][i] == b["sections"][i]);
+}
+
+TEST_CASE("Ctrl-C stops mdplab tour with a partial result and exit code 130", "[cli][tour]") {
+  // The full tour takes several seconds; the first three sections about two, so after three
+  // the interruption usually lands in the pendulum (anywhere, it must be reported as partial).
+  mdptest::RunOptions o;
+  o.interrupt_after_ms = 3000;
+  const auto r = run_mdplab({"tour", "--format", "json"}, o);
+  CHECK(r.exit_code == 130);
+  const auto doc = nlohmann::json::parse(r.out);
+  CHECK(doc["partial"] == true);
+  REQUIRE(doc["sections"].size() >= 1);
+  if (doc["sections"].size() == 4) {
+    const auto& p = doc["sections"][3];
+    CHECK(p["partial"] == true);
+    // What finished is reported: every model before the interrupted one was flown in full.
+    for (std::size_t i = 0; i + 1 < p["models"].size(); ++i) {
+      CHECK(p["models"][i]["partial"] == false);
+      CHECK(p["models"][i]["flight"]["flights"] == 100);
+    }
+  }
 }
