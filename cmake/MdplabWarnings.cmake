@@ -4,7 +4,10 @@ target_compile_options(mdplab_options INTERFACE -Wall -Wextra -Wpedantic -Wshado
                        # GCC 12 false positives on std::string concatenation at -O2+ (PR105329)
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(MDPLAB_SANITIZE)
-  target_compile_options(mdplab_options INTERFACE -fsanitize=address,undefined
+  # -O1 keeps the sanitized suite within minutes (Eigen at -O0 is tens of times slower) while
+  # still reporting exact lines; _GLIBCXX_ASSERTIONS adds bounds checks to the standard library.
+  target_compile_options(mdplab_options INTERFACE -O1 -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_compile_definitions(mdplab_options INTERFACE _GLIBCXX_ASSERTIONS)
   target_link_options(mdplab_options INTERFACE -fsanitize=address,undefined)
 endif()
