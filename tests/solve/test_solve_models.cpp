@@ -1,5 +1,6 @@
-// Every real Cassandra model in ../shared/data/cassandra and every problem of the library:
-// all methods agree with each other to within their certified bounds.
+// Every real Cassandra model in ../shared/data/cassandra: all methods agree with each other to
+// within their certified bounds. (Every problem of the library is covered the same way, with its
+// presets and the optimality of each method's policy, in tests/problems/test_every_method.cpp.)
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include "mdp/io/cassandra.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
-#include "problems/registry.hpp"
 #include "support/shared_data.hpp"
 
 using namespace mdp;
@@ -119,13 +119,3 @@ TEST_CASE("concert.POMDP: the discount-1 file with finite total reward solves to
   }
 }
 
-TEST_CASE("every problem of the library: all methods agree", "[solve][problems]") {
-  int n = 0;
-  for (const auto& info : problems::list_problems()) {
-    INFO(info.name);
-    const auto p = problems::make_problem(info.name);
-    all_methods_agree(p.mdp, info.name);
-    ++n;
-  }
-  CHECK(n >= 1);
-}
