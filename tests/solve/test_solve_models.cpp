@@ -118,4 +118,3 @@ TEST_CASE("concert.POMDP: the discount-1 file with finite total reward solves to
     CHECK(m.row_action_name(s.policy[1]) == "nothing");
   }
 }
-
