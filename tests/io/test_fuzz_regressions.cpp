@@ -32,7 +32,11 @@ TEST_CASE("fuzz regressions are read or refused cleanly", "[io][cassandra][fuzz]
     CHECK(back.mdp.data().probability == m->mdp.data().probability);
     CHECK(back.mdp.data().reward == m->mdp.data().reward);
     CHECK(back.mdp.data().state_names == m->mdp.data().state_names);
+    CHECK(back.mdp.data().start == m->mdp.data().start);
+    CHECK(back.mdp.data().discount == m->mdp.data().discount);
   }
   CHECK(files >= 5);
-  CHECK(read >= 2);  // subnormal-underflow, reset-then-override and very-long-name are valid
+  // subnormal-underflow, very-long-name and one-state-start-round-trip (a numbered one-state
+  // model, whose start the writer once wrote as `start: 0`) are valid.
+  CHECK(read >= 3);
 }

@@ -99,7 +99,10 @@ void write_cassandra(std::ostream& out, const Mdp& m) {
   if (!start.empty()) {
     const auto nz = std::count_if(start.begin(), start.end(), [](double p) { return p != 0.0; });
     const auto it = std::find(start.begin(), start.end(), 1.0);
-    if (nz == 1 && it != start.end()) {
+    // One state by name, except in a numbered one-state model: there `start: 0` would read
+    // back as the probability vector (0), so the vector form `start: 1` is written instead.
+    const bool ambiguous = S == 1 && numbered(sn);
+    if (nz == 1 && it != start.end() && !ambiguous) {
       out << "start: " << sn[static_cast<std::size_t>(it - start.begin())] << '\n';
     } else {
       out << "start:";
