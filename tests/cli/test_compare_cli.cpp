@@ -5,10 +5,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "support/run.hpp"
 
@@ -226,31 +224,14 @@ TEST_CASE("mdplab compare writes a plot and a report", "[cli][compare]") {
 }
 
 TEST_CASE("Ctrl-C stops mdplab compare with a partial result and exit code 130", "[cli][compare]") {
-  const std::string out_path = "/tmp/mdplab-compare-sigint-" + std::to_string(getpid()) + ".json";
-  std::vector<std::string> argv_s{
-      MDPLAB_EXE,         "compare", "--problem",  "recycling-robot", "--learners",
-      "sarsa,q-learning", "--steps", "2000000000", "--runs",          "2",
-      "--format",         "json"};
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
-  // Long enough for the runs to start; the whole budget would take hours.
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 130);
-  const std::string out = slurp(out_path);
-  std::remove(out_path.c_str());
-  const auto j = nlohmann::json::parse(out);
+  mdptest::RunOptions o;
+  o.interrupt_after_ms = 700;  // long enough for the runs to start; the budget would take hours
+  const auto r =
+      run_mdplab({"compare", "--problem", "recycling-robot", "--learners", "sarsa,q-learning",
+                  "--steps", "2000000000", "--runs", "2", "--format", "json"},
+                 o);
+  CHECK(r.exit_code == 130);
+  const auto j = nlohmann::json::parse(r.out);
   CHECK(j["partial"] == true);
   CHECK(j["learners"][0]["ran"] == true);
   CHECK(j["learners"][1]["ran"] == false);

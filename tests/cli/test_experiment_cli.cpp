@@ -4,11 +4,9 @@
 #include <signal.h>
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "support/run.hpp"
 
@@ -125,29 +123,11 @@ TEST_CASE("mdplab experiment gives the same numbers for any thread count", "[cli
 
 TEST_CASE("Ctrl-C stops mdplab experiment with a partial result and exit code 130",
           "[cli][experiment]") {
-  const std::string out_path =
-      "/tmp/mdplab-experiment-sigint-" + std::to_string(getpid()) + ".json";
-  std::vector<std::string> argv_s{MDPLAB_EXE, "experiment", "td-lambda", "--runs",
-                                  "1000",     "--format",   "json"};
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
-  // The full run would take minutes; 700 ms is enough for it to be under way.
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 130);
-  const auto j = nlohmann::json::parse(slurp(out_path));
-  std::remove(out_path.c_str());
+  mdptest::RunOptions o;
+  o.interrupt_after_ms = 700;  // the full run would take minutes; 700 ms has it under way
+  const auto r = run_mdplab({"experiment", "td-lambda", "--runs", "1000", "--format", "json"}, o);
+  CHECK(r.exit_code == 130);
+  const auto j = nlohmann::json::parse(r.out);
   CHECK(j["partial"] == true);
   CHECK(j["experiment"] == "td-lambda");
 }

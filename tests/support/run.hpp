@@ -17,7 +17,7 @@ extern char** environ;
 namespace mdptest {
 
 struct RunResult {
-  int exit_code = -1;
+  int exit_code = -1;  ///< the exit status, or minus the signal that killed the process
   std::string out;
   std::string err;
 };
@@ -60,7 +60,8 @@ inline RunResult run_mdplab(const std::vector<std::string>& args, const RunOptio
       kill(pid, SIGINT);
     }
     waitpid(pid, &status, 0);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    // A death by signal is negative, so that it can never pass for an exit code (130 included).
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
   }
   posix_spawn_file_actions_destroy(&fa);
   auto slurp = [](const std::string& p) {
