@@ -24,7 +24,7 @@ struct RunResult {
 
 /// Options for `run_mdplab`.
 struct RunOptions {
-  std::vector<std::string> env;  ///< extra NAME=VALUE environment entries
+  std::vector<std::string> env;  ///< NAME=VALUE entries added to (or replacing) the environment
   int interrupt_after_ms = -1;   ///< send SIGINT after this many milliseconds (-1: never)
 };
 
@@ -45,8 +45,15 @@ inline RunResult run_mdplab(const std::vector<std::string>& args, const RunOptio
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // The extra entries replace inherited ones of the same name (getenv would return the first).
   std::vector<std::string> env_s;
-  for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const auto& x : options.env) replaced |= x.substr(0, x.find('=')) == name;
+    if (!replaced) env_s.push_back(entry);
+  }
   env_s.insert(env_s.end(), options.env.begin(), options.env.end());
   std::vector<char*> envp;
   for (auto& e : env_s) envp.push_back(e.data());
