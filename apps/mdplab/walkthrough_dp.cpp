@@ -243,7 +243,7 @@ void run_value_iteration(const DpArgs& a) {
       "  {}\n",
       sol.iterations, wnum(last.delta_max - last.delta_min, 3), wnum(t.threshold, 3), wnum(c),
       wnum(last.delta_min, 6), wnum(last.delta_max, 6), wnum(t.rounding_allowance, 2), table(rows),
-      wnum(sol.error_bound, 3), wnum(t.epsilon), policy_text(m, sol.policy));
+      num(sol.error_bound, 3), wnum(t.epsilon), policy_text(m, sol.policy));
   n.result = {{"sweeps", sol.iterations},
               {"span", last.delta_max - last.delta_min},
               {"factor", c},
@@ -321,7 +321,7 @@ void run_policy_iteration(const DpArgs& a) {
     const auto& ev = st.evaluation;
     text += fmt::format("  Solved ({}; error ≤ {}): {}\n",
                         ev.method == "direct" ? "sparse LU, UMFPACK" : ev.method,
-                        wnum(ev.error_bound, 2), values_text(m, ev.value, "v_π"));
+                        num(ev.error_bound, 2), values_text(m, ev.value, "v_π"));
     text += "  Improvement — Q(s,a) from v_π:\n";
     text +=
         backups_text(m, st.backups, "",
@@ -391,7 +391,7 @@ void run_policy_iteration(const DpArgs& a) {
       "backup (Puterman Theorem 6.6.3):\n\n"
       "{}\n"
       "Every value is within {} of V* (ε = {}).\n",
-      sol.iterations, policy_text(m, sol.policy), table(rows), wnum(sol.error_bound, 3),
+      sol.iterations, policy_text(m, sol.policy), table(rows), num(sol.error_bound, 3),
       wnum(a.epsilon));
   n.result = {{"iterations", sol.iterations},       {"lower", values_json(m, sol.lower)},
               {"value", values_json(m, sol.value)}, {"upper", values_json(m, sol.upper)},

@@ -215,7 +215,7 @@ void run_learned_model(const ModelArgs& a) {
       "  the learned model's policy: {}\n"
       "  no force (F0 everywhere):   {}\n",
       m.num_states(), m.num_rows(), model.transitions, a.samples, model.unvisited_rows,
-      sol.iterations, wnum(sol.error_bound, 2), table(vgrid), table(pgrid), a.flights,
+      sol.iterations, num(sol.error_bound, 2), table(vgrid), table(pgrid), a.flights,
       wnum(task.start_half_width), wnum(task.start_half_width), flight_text(flown),
       flight_text(idle_flown));
   n.result = {{"states", m.num_states()},
