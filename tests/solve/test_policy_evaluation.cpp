@@ -4,6 +4,7 @@
 #include "mdp/model/builder.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
+#include "mdp/solve/policy_system.hpp"
 #include "support/random_mdp.hpp"
 
 using namespace mdp;
@@ -192,4 +193,25 @@ TEST_CASE("automatic policy evaluation switches to the iterative method when LU 
   spec.states = 50;
   const Mdp small = mdptest::random_mdp(spec);
   CHECK(evaluate_policy(small, first_action_policy(small)).method == "direct");
+}
+
+TEST_CASE("a NaN in a candidate solution makes its residual bound infinite",
+          "[solve][evaluation]") {
+  // std::max(bound, NaN) is bound: without care a NaN value would certify itself. On a
+  // 1000x1000 gridworld BiCGSTAB once returned a non-finite correction that was accepted so.
+  const Mdp m = two_state(0.9);
+  const PolicySystem sys(m, Policy{0, 2});
+  const double vA = 1.9 / 0.145, vB = 2.0 + 0.9 * vA;
+  CHECK(sys.residual_bound({vA, vB}, nullptr, false) < 1e-12);
+  CHECK(std::isinf(sys.residual_bound({vA, std::nan("")}, nullptr, false)));
+  CHECK(std::isinf(sys.residual_bound({std::nan(""), vB}, nullptr, false)));
+  // A non-finite initial guess is ignored rather than propagated.
+  EvaluationOptions o;
+  o.method = EvaluationOptions::Method::iterative;
+  o.tolerance = 1e-10;
+  const std::vector<double> guess{std::nan(""), 1.0};
+  o.initial_guess = guess;
+  const Evaluation ev = evaluate_policy(m, Policy{0, 2}, o);
+  CHECK(std::abs(ev.value[0] - vA) <= ev.error_bound + 4e-15 * vA);
+  CHECK(ev.error_bound <= 1e-10);
 }

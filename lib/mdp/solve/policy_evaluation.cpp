@@ -137,7 +137,8 @@ class Workspace {
 #pragma omp parallel for schedule(static) \
     reduction(max                         \
               : m) if (n_ >= static_cast <std::size_t>(kParallelVector))
-    for (std::int64_t i = 0; i < n; ++i) m = std::max(m, std::abs(a[i]));
+    for (std::int64_t i = 0; i < n; ++i)
+      m = std::isnan(a[i]) ? std::numeric_limits<double>::infinity() : std::max(m, std::abs(a[i]));
     return m;
   }
 
@@ -211,6 +212,9 @@ std::int64_t bicgstab(const PolicySystem& sys, Workspace& ws, const std::vector<
   return it;
 }
 
+// Richardson steps tried after each failed BiCGSTAB pass before BiCGSTAB is tried again.
+constexpr int kRichardsonSteps = 1000;
+
 struct IterativeResult {
   double bound;  // certified residual bound achieved
   std::int64_t iterations;
@@ -239,14 +243,30 @@ IterativeResult solve_iterative(const PolicySystem& sys, bool ones, std::vector<
     std::vector<double>& trial = tmp[0];
     for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + d[i];
     std::vector<double> r2(n);
-    const double nb = sys.residual_bound(trial, &r2, ones);
+    const double nb = sys.residual_bound(trial, &r2, ones);  // infinite if trial has a NaN
     if (nb < res.bound) {
       x.swap(trial);
       r.swap(r2);
       stalled = nb > 0.5 * res.bound ? stalled + 1 : 0;
       res.bound = nb;
     } else {
-      ++stalled;
+      // BiCGSTAB broke down or diverged (on some large systems its correction is not even
+      // finite). Fall back on Richardson steps x ← x + r = r_π + γ P_π x, policy evaluation by
+      // successive approximation (Puterman §6.3), which contracts in the max norm whenever the
+      // policy terminates or γ < 1; restarting BiCGSTAB from a better point then often works.
+      bool progress = false;
+      for (int k = 0; k < kRichardsonSteps && res.bound > target && res.iterations < max_iterations;
+           ++k) {
+        for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + r[i];
+        const double rb = sys.residual_bound(trial, &r2, ones);
+        ++res.iterations;
+        if (!(rb < res.bound)) break;
+        x.swap(trial);
+        r.swap(r2);
+        res.bound = rb;
+        progress = true;
+      }
+      stalled = progress ? 0 : stalled + 1;
     }
     if (stalled >= 3) break;
   }
@@ -371,7 +391,9 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
             "steps to termination within " +
             std::to_string(options.max_iterations) + " iterations");
     }
-    if (!options.initial_guess.empty() && options.initial_guess.size() == n) {
+    const auto& guess = options.initial_guess;
+    if (guess.size() == n &&
+        std::all_of(guess.begin(), guess.end(), [](double v) { return std::isfinite(v); })) {
       ev.value.assign(options.initial_guess.begin(), options.initial_guess.end());
       for (std::size_t s = 0; s < n; ++s)
         if (sys.mdp().is_terminal(static_cast<StateIndex>(s))) ev.value[s] = 0.0;
@@ -389,7 +411,9 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
                         sci(options.tolerance));
   }
   ev.error_bound = ev.residual * ev.inverse_norm;
-  if (!std::isfinite(ev.error_bound))
+  const bool finite =
+      std::all_of(ev.value.begin(), ev.value.end(), [](double v) { return std::isfinite(v); });
+  if (!finite || !std::isfinite(ev.error_bound))
     throw SolverError("policy evaluation failed: the values are not finite");
   ev.seconds = clock.seconds();
   return ev;

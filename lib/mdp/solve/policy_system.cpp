@@ -10,6 +10,7 @@ namespace mdp {
 
 namespace {
 constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;  // unit roundoff u
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }  // namespace
 
 PolicySystem::PolicySystem(const Mdp& m, const Policy& policy) : m_(&m), gamma_(m.discount()) {
@@ -110,7 +111,8 @@ double PolicySystem::residual_bound(const std::vector<double>& x, std::vector<do
   for (StateIndex s = 0; s < S; ++s) {
     if (offsets_[s] == offsets_[s + 1]) {  // terminal: the equation is x_s = 0
       if (out) out[s] = -x[s];
-      bound = std::max(bound, std::abs(x[s]));
+      // A NaN must not vanish in the max (std::max(b, NaN) is b): it makes the bound infinite.
+      bound = std::isnan(x[s]) ? kInfinity : std::max(bound, std::abs(x[s]));
       continue;
     }
     double acc = 0.0, abs_acc = 0.0;
@@ -132,7 +134,8 @@ double PolicySystem::residual_bound(const std::vector<double>& x, std::vector<do
     // was summed from `terms` products.
     const double magnitude = (rhs_ones ? 1.0 : abs_r_[s]) + std::abs(x[s]) + g * abs_acc;
     const double allowance = 1.01 * terms_[s] * kUnit * magnitude;
-    bound = std::max(bound, std::abs(res) + allowance);
+    const double e = std::abs(res) + allowance;
+    bound = std::isnan(e) ? kInfinity : std::max(bound, e);
   }
   return bound * (1.0 + 4.0 * kUnit);
 }
