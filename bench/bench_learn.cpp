@@ -2,13 +2,18 @@
 // project's random-number generator measured in the same benchmark.
 //
 // Each learner benchmark reports
-//   steps/s        environment steps per second on one core (one run, one thread);
+//   steps/s        environment steps per second on one core (one run, one thread; timed on
+//                  the thread's CPU clock, as are the RNG rate and the DRAM latency);
 //   draws/step     random numbers a step actually consumed, counted exactly (see below);
 //   rng_draws/s    mdp::Rng's raw rate, timed inside the same benchmark;
 //   rng_bound      the step rate the generator alone would allow: rng_draws/s ÷ draws/step;
-//   of_rng_bound   steps/s ÷ rng_bound (issue 8's target on random 10⁵: at least 0.25).
+//   of_rng_bound   steps/s ÷ rng_bound (issue 8's target on random 10⁵: at least 0.25);
+//   dram_ns        the latency of one dependent load through 256 MB, timed in the same benchmark;
+//   step_in_dram_latencies  ns/step ÷ dram_ns: how many DRAM round trips a step costs.
 
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <chrono>
 #include <map>
@@ -24,13 +29,22 @@
 
 namespace {
 
+// This thread's CPU time in seconds. Single-thread rates are timed on it rather than on the wall
+// clock: the machine is shared, and time spent descheduled is not the code's. Time stalled on
+// memory is CPU time, so latency-bound loops are still charged in full.
+double thread_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // mdp::Rng's raw rate (draws per second), timed over `n` draws.
 double rng_rate(std::uint64_t n = 200'000'000) {
   mdp::Rng rng(1);
   std::uint64_t acc = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_seconds();
   for (std::uint64_t i = 0; i < n; ++i) acc += rng();
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = thread_seconds() - t0;
   benchmark::DoNotOptimize(acc);
   return static_cast<double>(n) / s;
 }
@@ -48,6 +62,34 @@ std::uint64_t draws_between(mdp::Rng from, const mdp::Rng& to, std::uint64_t cap
     from();
   }
   return cap + 1;
+}
+
+// A single random cycle through `bytes` of 32-bit slots (Sattolo's algorithm), built once per
+// size: chasing it is a chain of dependent loads with no locality at all.
+const std::vector<std::uint32_t>& random_cycle(std::size_t bytes) {
+  static std::map<std::size_t, std::vector<std::uint32_t>> cache;
+  auto& next = cache[bytes];
+  if (next.empty()) {
+    const std::size_t n = bytes / sizeof(std::uint32_t);
+    next.resize(n);
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+    mdp::Rng rng(5);
+    for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng.below(i)]);
+    for (std::size_t i = 0; i < n; ++i) next[order[i]] = order[(i + 1) % n];
+  }
+  return next;
+}
+
+// Nanoseconds per dependent load through a 256 MB random cycle (DRAM latency, TLB included).
+double dram_latency_ns(int loads = 2'000'000) {
+  const auto& next = random_cycle(std::size_t{256} << 20);
+  std::uint32_t p = 0;
+  const double t0 = thread_seconds();
+  for (int i = 0; i < loads; ++i) p = next[p];
+  const double s = thread_seconds() - t0;
+  benchmark::DoNotOptimize(p);
+  return s * 1e9 / loads;
 }
 
 // An open n×n gridworld: four moves, −1 per step, the goal (terminal) in the bottom-right
@@ -112,20 +154,25 @@ void learner_throughput(benchmark::State& state, const std::string& problem,
   std::int64_t steps = 0;
   double seconds = 0.0;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_seconds();
     std::int64_t done = 0;
     while (done < chunk) done += learner->run_episode(env, rng, chunk - done).length;
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds += thread_seconds() - t0;
     steps += done;
   }
   const double steps_per_s = static_cast<double>(steps) / seconds;
   const double draws_per_s = rng_rate();
+  const double latency = dram_latency_ns();
   state.counters["steps/s"] = steps_per_s;
   state.counters["ns/step"] = 1e9 / steps_per_s;
   state.counters["draws/step"] = draws_per_step;
   state.counters["rng_draws/s"] = draws_per_s;
   state.counters["rng_bound"] = draws_per_s / draws_per_step;
   state.counters["of_rng_bound"] = steps_per_s / (draws_per_s / draws_per_step);
+  // How many DRAM latencies (measured in this benchmark) one step costs: about 1 or more means
+  // the step is a chain of dependent misses, and no generator speed can change that.
+  state.counters["dram_ns"] = latency;
+  state.counters["step_in_dram_latencies"] = 1e9 / steps_per_s / latency;
   state.SetLabel(problem + ", " + std::to_string(m.num_states()) + " states");
 }
 
@@ -145,16 +192,7 @@ BENCHMARK(BM_RngDraws)->Unit(benchmark::kMillisecond);
 // far larger than the caches (the access pattern of a step on a large random model, whose next
 // state is known only once the previous load returns).
 void BM_MemoryLatency(benchmark::State& state) {
-  const std::size_t n = static_cast<std::size_t>(state.range(0)) / sizeof(std::uint32_t);
-  std::vector<std::uint32_t> next(n);
-  {
-    // Sattolo's algorithm: a single cycle through all n slots.
-    std::vector<std::uint32_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-    mdp::Rng rng(5);
-    for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng.below(i)]);
-    for (std::size_t i = 0; i < n; ++i) next[order[i]] = order[(i + 1) % n];
-  }
+  const auto& next = random_cycle(static_cast<std::size_t>(state.range(0)));
   std::uint32_t p = 0;
   const int chase = 1'000'000;
   for (auto _ : state)
@@ -165,6 +203,35 @@ void BM_MemoryLatency(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MemoryLatency)->Arg(1 << 20)->Arg(256 << 20)->Unit(benchmark::kMillisecond);
+
+// Memory-level parallelism: `chains` independent dependent-load chains through one 256 MB random
+// cycle, advanced in lock-step on one thread, so that up to `chains` misses are in flight at
+// once. loads/s with 1 chain is 1/latency; with many it is the most random cache-line fetches a
+// core can sustain — the ceiling for any learner that interleaves independent runs on one core
+// (each step of a big random model needs at least one such fetch, its alias slot).
+void BM_MemoryParallelism(benchmark::State& state) {
+  const auto& next = random_cycle(std::size_t{256} << 20);
+  const std::size_t n = next.size();
+  const int chains = static_cast<int>(state.range(0));
+  std::uint32_t p[32];
+  for (int c = 0; c < chains; ++c) p[c] = static_cast<std::uint32_t>(c * (n / 32));
+  const int rounds = 1'000'000 / chains;
+  for (auto _ : state)
+    for (int i = 0; i < rounds; ++i)
+      for (int c = 0; c < chains; ++c) p[c] = next[p[c]];
+  for (int c = 0; c < chains; ++c) benchmark::DoNotOptimize(p[c]);
+  state.counters["chains"] = chains;
+  state.counters["loads/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * rounds * chains, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MemoryParallelism)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_QLearning_Cliff(benchmark::State& s) {
   learner_throughput(s, "cliff-walk", "q-learning");

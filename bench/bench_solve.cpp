@@ -6,10 +6,14 @@
 //   solver_peak_MB the largest amount of heap the solver itself held at once (every operator
 //                  new is counted in this binary; the matrix-free BiCGSTAB, the sweeps and the
 //                  policies all allocate through it);
-//   rss_peak_MB    the process's peak resident set (getrusage ru_maxrss), which bounds
-//                  everything, including what earlier benchmarks in the same run touched;
+//   rss_during_MB  the process's peak resident set while the solver ran (/proc/self/status
+//                  VmHWM, reset through /proc/self/clear_refs just before the solve), which
+//                  includes the model and whatever else is resident;
 // and bytes_per_nonzero = (model + solver peak) / nonzeros. A dense S×S matrix at 10⁶ states
 // would need 8 TB; memory proportional to the nonzeros is what these numbers show.
+//
+// Also: PI and MPI on the forest (10⁴ … 10⁶ states) and on a 1000×1000 slippery gridworld, and
+// LP (Clp) on the forest up to 10⁵ states.
 //
 // Run: build/release/bench/mdplab_bench --benchmark_filter=Solve
 
@@ -19,12 +23,17 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <new>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "mdp/solve/solver.hpp"
+#include "problems/forest.hpp"
+#include "problems/gridworld.hpp"
 
 // ---- heap accounting ------------------------------------------------------------------------
 
@@ -80,6 +89,22 @@ double rss_peak_bytes() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   return static_cast<double>(ru.ru_maxrss) * 1024.0;
+}
+
+// The process's peak resident set since the last `reset_vm_hwm()` (/proc/self/status VmHWM),
+// or getrusage's lifetime peak where /proc is not available.
+double vm_hwm_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024.0;
+  return rss_peak_bytes();
+}
+
+// Resets VmHWM to the current resident set (Linux ≥ 4.0: writing 5 to clear_refs), so that the
+// peak read afterwards belongs to what ran in between, not to earlier benchmarks.
+void reset_vm_hwm() {
+  std::ofstream("/proc/self/clear_refs") << "5";
 }
 
 // A random model built straight into MdpData (no builder), so building it needs no temporary
@@ -147,34 +172,85 @@ const mdp::Mdp& cached_model(mdp::StateIndex S) {
   return *slot;
 }
 
-void BM_Solve(benchmark::State& state, const char* method) {
-  const auto S = static_cast<mdp::StateIndex>(state.range(0));
-  const mdp::Mdp& m = cached_model(S);
+// Solves `m` by `method` once per iteration and reports time, iterations and memory.
+// `rss_during_MB` is the peak resident set of the process while the solver ran (VmHWM reset
+// just before it), which includes the model itself and anything else resident at the time.
+void report_solve(benchmark::State& state, const mdp::Mdp& m, const char* method) {
   mdp::SolveOptions o;
   o.epsilon = 1e-6;
   o.record_trace = false;
   mdp::Solution sol;
-  double solver_peak = 0;
+  double solver_peak = 0, rss_during = 0;
   for (auto _ : state) {
     const std::size_t before = g_heap_now.load();
     g_heap_peak.store(before);
+    reset_vm_hwm();
     sol = mdp::solve(m, method, o);
+    rss_during = std::max(rss_during, vm_hwm_bytes());
     solver_peak = std::max(solver_peak, static_cast<double>(g_heap_peak.load() - before));
     benchmark::DoNotOptimize(sol.value.data());
   }
   const double model = model_bytes(m);
-  state.counters["states"] = S;
+  state.counters["states"] = m.num_states();
   state.counters["nonzeros"] = static_cast<double>(m.num_nonzeros());
   state.counters["iterations"] = static_cast<double>(sol.iterations);
   state.counters["error_bound"] = sol.error_bound;
   state.counters["model_MB"] = mb(model);
   state.counters["solver_peak_MB"] = mb(solver_peak);
-  state.counters["rss_peak_MB"] = mb(rss_peak_bytes());
+  state.counters["rss_during_MB"] = mb(rss_during);
   state.counters["bytes_per_nonzero"] =
       (model + solver_peak) / static_cast<double>(m.num_nonzeros());
+  state.counters["solver_bytes_per_nonzero"] = solver_peak / static_cast<double>(m.num_nonzeros());
   state.SetLabel(sol.evaluation_method.empty()
                      ? method
                      : std::string(method) + ", " + sol.evaluation_method + " evaluation");
+}
+
+void BM_Solve(benchmark::State& state, const char* method) {
+  report_solve(state, cached_model(static_cast<mdp::StateIndex>(state.range(0))), method);
+}
+
+// pymdptoolbox's forest-management problem at scale (issue 8: PI and MPI on 10⁴ … 10⁶ states).
+const mdp::Mdp& forest_model(long long states) {
+  static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
+  auto& slot = cache[states];
+  if (!slot) {
+    mdp::problems::ForestParams p;
+    p.states = states;
+    p.gamma = 0.95;
+    slot = std::make_unique<mdp::Mdp>(mdp::problems::forest(p));
+  }
+  return *slot;
+}
+
+void BM_SolveForest(benchmark::State& state, const char* method) {
+  report_solve(state, forest_model(state.range(0)), method);
+}
+
+// An open n×n slippery gridworld in the map format (problems/gridworld.hpp): start at the top
+// left, goal at the bottom right, −1 per move, a move slips to each perpendicular direction
+// with probability 1/10, γ = 0.99.
+const mdp::Mdp& slippery_grid(int n) {
+  static std::map<int, std::unique_ptr<mdp::Mdp>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    std::ostringstream text;
+    text << "gamma = 0.99\nstep = -1\nslip = 1/5\n";
+    for (int r = 0; r < n; ++r) {
+      std::string row(static_cast<std::size_t>(n), '.');
+      if (r == 0) row.front() = 'S';
+      if (r == n - 1) row.back() = 'G';
+      text << row << '\n';
+    }
+    const std::string map = text.str();
+    slot = std::make_unique<mdp::Mdp>(
+        mdp::problems::gridworld(mdp::problems::parse_grid_map(map, "slippery grid")).mdp);
+  }
+  return *slot;
+}
+
+void BM_SolveGrid(benchmark::State& state, const char* method) {
+  report_solve(state, slippery_grid(static_cast<int>(state.range(0))), method);
 }
 
 // The headline: 10⁶ states, by VI and by PI (one run each: they take seconds).
@@ -190,5 +266,30 @@ BENCHMARK_CAPTURE(BM_Solve, pi, "pi")->Arg(10'000)->Unit(benchmark::kMillisecond
 BENCHMARK_CAPTURE(BM_Solve, mpi, "mpi")->Arg(10'000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Solve, lp, "lp")->Arg(1'000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Solve, pi, "pi")->Arg(1'000)->Unit(benchmark::kMillisecond);
+
+// Issue 8's end-to-end cases: PI and MPI on the forest at 10⁴, 10⁵, 10⁶ states and on a
+// 1000×1000 slippery gridworld (10⁶ states, 4 actions, 3 successors).
+BENCHMARK_CAPTURE(BM_SolveForest, pi, "pi")
+    ->Arg(10'000)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SolveForest, mpi, "mpi")
+    ->Arg(10'000)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SolveGrid, pi, "pi")->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_SolveGrid, mpi, "mpi")->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+// LP (Clp) on the forest, whose basis stays sparse, up to the size that still solves in about
+// a minute; the random model's LP is in the list above (10³ states).
+BENCHMARK_CAPTURE(BM_SolveForest, lp, "lp")
+    ->Arg(1'000)
+    ->Arg(10'000)
+    ->Arg(100'000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

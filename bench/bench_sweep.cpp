@@ -1,85 +1,164 @@
-// Bellman sweep throughput against a streaming-read probe of the same number of bytes.
+// Bellman sweep throughput against a memory-bandwidth probe of the same size, in the same run.
+//
+// A Jacobi sweep (value_iteration.cpp) streams the CSR arrays of the model once: per nonzero its
+// successor (4 B) and probability (8 B); per row its nonzero offset (8 B) and expected reward
+// (8 B); per state its row offset (8 B), the value written (8 B) and the greedy row read and
+// written (8 B). Those are `streamed_bytes`. The gathers v[next[j]] come on top: they are what a
+// sweep does that a streaming read does not, so they count against the sweep, not for it.
+//
+// The probe reads a buffer of exactly `streamed_bytes` on the same number of threads, with eight
+// independent integer accumulators per thread so that it is limited by memory, not by the
+// latency of an add chain (a single `std::accumulate` over doubles runs at ~4 GB/s on a 2 GHz
+// core whatever the memory can do). Every benchmark iteration times one sweep and then one
+// probe pass; the counters are medians over the iterations, and `of_probe` is the median of
+// the per-iteration ratios probe time / sweep time (adjacent pairs see the same machine load).
+//
+// Counters: nonzeros/s, sweep_GB/s (streamed_bytes per sweep second), probe_GB/s, of_probe
+// (issue 8's target is ≥ 0.5 for Jacobi on 10⁶ states with 2 threads), threads.
+//
+//   build/release/bench/mdplab_bench --benchmark_filter=Sweep
+//
+// The 10⁷-state models (320 M nonzeros, ~6.5 GB each) are registered only with
+// MDPLAB_BENCH_HUGE=1.
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
-#include <numeric>
-#include <random>
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <vector>
 
-#include "mdp/model/builder.hpp"
+#include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/value_iteration.hpp"
+#include "problems/random_mdp.hpp"
 
 namespace {
 
-mdp::Mdp random_model(mdp::StateIndex S, int actions, int successors, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  mdp::MdpData d;
-  d.state_names.resize(static_cast<std::size_t>(S));
-  for (mdp::StateIndex s = 0; s < S; ++s) d.state_names[s] = "s" + std::to_string(s);
-  for (int a = 0; a < actions; ++a) d.action_names.push_back("a" + std::to_string(a));
-  d.state_rows.push_back(0);
-  d.row_nonzeros.push_back(0);
-  std::uniform_int_distribution<mdp::StateIndex> pick(0, S - 1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<mdp::StateIndex> succ;
-  for (mdp::StateIndex s = 0; s < S; ++s) {
-    for (int a = 0; a < actions; ++a) {
-      succ.clear();
-      while (succ.size() < static_cast<std::size_t>(successors)) {
-        auto t = pick(rng);
-        if (std::find(succ.begin(), succ.end(), t) == succ.end()) succ.push_back(t);
-      }
-      std::sort(succ.begin(), succ.end());
-      double total = 0.0;
-      const auto first = d.probability.size();
-      for (auto t : succ) {
-        d.next_state.push_back(t);
-        const double w = u(rng) + 1e-3;
-        d.probability.push_back(w);
-        d.reward.push_back(u(rng));
-        total += w;
-      }
-      for (auto j = first; j < d.probability.size(); ++j) d.probability[j] /= total;
-      d.row_action.push_back(a);
-      d.row_nonzeros.push_back(static_cast<mdp::NonzeroIndex>(d.next_state.size()));
-    }
-    d.state_rows.push_back(static_cast<mdp::RowIndex>(d.row_action.size()));
+// The benchmark family's model: `random` with 4 actions and 8 successors per row (issue 8).
+const mdp::Mdp& random_model(long long states) {
+  static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
+  auto& slot = cache[states];
+  if (!slot) {
+    cache.clear();  // one large model at a time
+    mdp::problems::RandomMdpParams p;
+    p.states = states;
+    p.actions = 4;
+    p.branching = 8;
+    p.seed = 42;
+    p.gamma = 0.95;
+    cache[states] = std::make_unique<mdp::Mdp>(mdp::problems::random_mdp(p));
+    return *cache[states];
   }
-  d.discount = 0.95;
-  return mdp::Mdp(std::move(d));
+  return *slot;
 }
 
-void BM_JacobiSweep(benchmark::State& state) {
-  const auto S = static_cast<mdp::StateIndex>(state.range(0));
-  const mdp::Mdp m = random_model(S, 4, 8, 42);
+double streamed_bytes(const mdp::Mdp& m) {
+  return static_cast<double>(m.num_nonzeros()) * (4 + 8) +
+         static_cast<double>(m.num_rows()) * (8 + 8) + static_cast<double>(m.num_states()) * 24;
+}
+
+// Seconds for one streaming read of `data` on `threads` threads.
+double probe_seconds(const std::vector<std::uint64_t>& data, int threads) {
+  const std::uint64_t* p = data.data();
+  const std::size_t n = data.size() / 8 * 8;
+  std::uint64_t total = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : total)
+  for (std::size_t i = 0; i < n; i += 8) {
+    total +=
+        (p[i] + p[i + 1]) + (p[i + 2] + p[i + 3]) + (p[i + 4] + p[i + 5]) + (p[i + 6] + p[i + 7]);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  benchmark::DoNotOptimize(total);
+  return s;
+}
+
+double median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+enum class SweepKind { jacobi, gauss_seidel };
+
+void sweep_benchmark(benchmark::State& state, SweepKind kind) {
+  const long long S = state.range(0);
+  const int threads = static_cast<int>(state.range(1));
+  const mdp::Mdp& m = random_model(S);
+  const double bytes = streamed_bytes(m);
+  std::vector<std::uint64_t> buffer(static_cast<std::size_t>(bytes / 8.0), 1);
+  probe_seconds(buffer, threads);  // fault the pages in
+
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
   std::vector<double> v(static_cast<std::size_t>(S), 0.0), out(v.size());
   mdp::Policy greedy(v.size(), mdp::kNoRow);
+  double lo = 0, hi = 0;
+  // Each iteration times one sweep and, outside the benchmark's clock, one probe: on a shared
+  // machine the load changes from second to second, and adjacent pairs see the same load.
+  std::vector<double> sweeps, probes, ratios;
   for (auto _ : state) {
-    mdp::bellman_sweep(m, v, out, greedy);
-    std::swap(v, out);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (kind == SweepKind::jacobi) {
+      mdp::bellman_sweep(m, v, out, greedy);
+      std::swap(v, out);
+    } else {
+      mdp::gauss_seidel_sweep(m, v, greedy, lo, hi);
+    }
     benchmark::ClobberMemory();
+    sweeps.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    state.PauseTiming();
+    probes.push_back(probe_seconds(buffer, threads));
+    ratios.push_back(probes.back() / sweeps.back());
+    state.ResumeTiming();
   }
-  state.counters["nonzeros/s"] = benchmark::Counter(static_cast<double>(m.num_nonzeros()),
-                                                    benchmark::Counter::kIsIterationInvariantRate);
-  // Bytes a sweep must stream: successor index and probability per nonzero, row offsets and
-  // expected reward per row.
-  const double bytes =
-      static_cast<double>(m.num_nonzeros()) * (4 + 8) + static_cast<double>(m.num_rows()) * (8 + 8);
-  state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
-}
-BENCHMARK(BM_JacobiSweep)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+  omp_set_num_threads(saved);
 
-void BM_StreamingRead(benchmark::State& state) {
-  // The same byte count as the sweep over S states, 4 actions, 8 successors.
-  const auto S = static_cast<std::size_t>(state.range(0));
-  const std::size_t bytes = S * 4 * (8 * 12 + 16);
-  std::vector<double> data(bytes / sizeof(double), 1.0);
-  for (auto _ : state) {
-    double acc = std::accumulate(data.begin(), data.end(), 0.0);
-    benchmark::DoNotOptimize(acc);
-  }
-  state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
+  const double sweep = median(sweeps), probe = median(probes);
+  state.counters["threads"] = threads;
+  state.counters["nonzeros"] = static_cast<double>(m.num_nonzeros());
+  state.counters["nonzeros/s"] = static_cast<double>(m.num_nonzeros()) / sweep;
+  state.counters["streamed_MB"] = bytes / 1e6;
+  state.counters["sweep_GB/s"] = bytes / sweep * 1e-9;
+  state.counters["probe_GB/s"] = bytes / probe * 1e-9;
+  state.counters["of_probe"] = median(ratios);
 }
-BENCHMARK(BM_StreamingRead)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+
+void BM_SweepJacobi(benchmark::State& s) {
+  sweep_benchmark(s, SweepKind::jacobi);
+}
+void BM_SweepGaussSeidel(benchmark::State& s) {
+  sweep_benchmark(s, SweepKind::gauss_seidel);
+}
+
+// Jacobi on 1 and 2 threads (the thread-scaling of sweeps); Gauss–Seidel is sequential by
+// nature (each state reads the values just written), so it runs on one.
+void jacobi_args(benchmark::internal::Benchmark* b) {
+  for (long long S : {10'000LL, 100'000LL, 1'000'000LL})
+    for (int t : {1, 2}) b->Args({S, t});
+  if (std::getenv("MDPLAB_BENCH_HUGE"))
+    for (int t : {1, 2}) b->Args({10'000'000LL, t});
+}
+void gs_args(benchmark::internal::Benchmark* b) {
+  for (long long S : {10'000LL, 100'000LL, 1'000'000LL}) b->Args({S, 1});
+  if (std::getenv("MDPLAB_BENCH_HUGE")) b->Args({10'000'000LL, 1});
+}
+BENCHMARK(BM_SweepJacobi)
+    ->Apply(jacobi_args)
+    ->ArgNames({"states", "threads"})
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepGaussSeidel)
+    ->Apply(gs_args)
+    ->ArgNames({"states", "threads"})
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
