@@ -13,7 +13,7 @@
 // would need 8 TB; memory proportional to the nonzeros is what these numbers show.
 //
 // Also: PI and MPI on the forest (10⁴ … 10⁶ states) and on a 1000×1000 slippery gridworld, and
-// LP (Clp) on the forest up to 10⁵ states.
+// LP (Clp) on the forest up to 3·10⁴ states.
 //
 // Run: build/release/bench/mdplab_bench --benchmark_filter=Solve
 
@@ -283,12 +283,14 @@ BENCHMARK_CAPTURE(BM_SolveForest, mpi, "mpi")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SolveGrid, pi, "pi")->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SolveGrid, mpi, "mpi")->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
-// LP (Clp) on the forest, whose basis stays sparse, up to the size that still solves in about
-// a minute; the random model's LP is in the list above (10³ states).
+// LP (Clp) on the forest up to the size that still solves in under a minute: the dual simplex
+// needs about one pivot per state and each costs O(states), so time grows as states² (measured:
+// 10³ states 0.07 s, 10⁴ states 5 s, 3·10⁴ about 45 s of CPU; 10⁵ would take minutes). The
+// random model's LP is in the list above (10³ states).
 BENCHMARK_CAPTURE(BM_SolveForest, lp, "lp")
     ->Arg(1'000)
     ->Arg(10'000)
-    ->Arg(100'000)
+    ->Arg(30'000)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

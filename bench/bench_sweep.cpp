@@ -34,6 +34,7 @@
 
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/value_iteration.hpp"
+#include "mdp/util/huge_pages.hpp"
 #include "problems/random_mdp.hpp"
 
 namespace {
@@ -95,7 +96,9 @@ void sweep_benchmark(benchmark::State& state, SweepKind kind) {
 
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
-  std::vector<double> v(static_cast<std::size_t>(S), 0.0), out(v.size());
+  // The value vectors as the solvers allocate them (value_iteration.cpp).
+  std::vector<double> v = mdp::huge_page_vector(static_cast<std::size_t>(S), 0.0),
+                      out = mdp::huge_page_vector(v.size(), 0.0);
   mdp::Policy greedy(v.size(), mdp::kNoRow);
   double lo = 0, hi = 0;
   // Each iteration times one sweep and, outside the benchmark's clock, one probe: on a shared

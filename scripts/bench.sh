@@ -25,7 +25,7 @@ mkdir -p "$out"
 if [[ ! -f build/release/build.ninja ]]; then cmake --preset release >/dev/null; fi
 cmake --build build/release --target mdplab_bench mdplab -- -j"$(nproc)"
 bench=build/release/bench/mdplab_bench
-mdplab=build/release/apps/mdplab
+mdplab=build/release/mdplab
 
 echo "# $(date -u +%FT%TZ) on $(nproc) cores, load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -68,9 +68,10 @@ EOF
   fi
 }
 
-# The 10^6-state solves (random 10^6 by VI/PI/MPI, forest 10^6, the 1000x1000 gridworld) take
+# The 10^6-state solves (random 10^6 by VI/PI/MPI, forest 10^6, the 1000x1000 gridworld) and LP at
+# 3*10^4 states take
 # most of the time and memory; the default set leaves them out.
-big_solves='Solve(Forest/(pi|mpi)/1000000|Grid/|/(vi|pi|mpi)/1000000)'
+big_solves='Solve(Forest/(pi|mpi)/1000000|Forest/lp/30000|Grid/|/(vi|pi|mpi)/1000000)'
 case "$what" in
   default)
     run sweep 'Sweep'

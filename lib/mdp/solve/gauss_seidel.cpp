@@ -7,7 +7,9 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/bounds.hpp"
+#include "mdp/solve/row_dot.hpp"
 #include "mdp/solve/value_iteration.hpp"
+#include "mdp/util/huge_pages.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
@@ -30,6 +32,7 @@ std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& gr
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
   double* val = v.data();
+  const NonzeroIndex last = m.num_nonzeros() - 1;
   std::int64_t changes = 0;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (StateIndex s = 0; s < S; ++s) {
@@ -43,9 +46,7 @@ std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& gr
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     for (RowIndex k = b; k < e; ++k) {
-      double acc = 0.0;
-      for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) acc += prob[j] * val[next[j]];
-      const double q = r[k] + gamma * acc;
+      const double q = r[k] + gamma * row_dot(prob, next, val, nz[k], nz[k + 1], last);
       if (q > best) {
         best = q;
         best_row = k;
@@ -78,7 +79,7 @@ Solution gauss_seidel(const Mdp& m, const SolveOptions& options,
   Stopwatch clock;
   Solution sol;
   sol.method = "gs";
-  std::vector<double> v(S, 0.0), w(S, 0.0);
+  std::vector<double> v = huge_page_vector(S, 0.0), w = huge_page_vector(S, 0.0);
   if (initial) {
     if (initial->size() != S)
       throw InvalidArgument("the initial value vector has " + std::to_string(initial->size()) +

@@ -9,6 +9,7 @@
 #include "mdp/solve/bounds.hpp"
 #include "mdp/solve/parallel.hpp"
 #include "mdp/solve/value_iteration.hpp"
+#include "mdp/util/huge_pages.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
@@ -37,6 +38,8 @@ void policy_sweep(const Mdp& m, const Policy& policy, const std::vector<double>&
       out[s] = 0.0;
       continue;
     }
+    // Only the policy's rows are read, so the next nonzeros in memory are mostly other
+    // actions' and prefetching them (row_dot) would fetch lines this sweep never uses.
     double acc = 0.0;
     for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) acc += prob[j] * x[next[j]];
     out[s] = r[k] + gamma * acc;
@@ -57,7 +60,7 @@ std::vector<double> mpi_initial_values(const Mdp& m) {
   const double gamma = m.discount();
   double c = 0.0;
   if (std::isfinite(worst_best) && worst_best < 0.0 && gamma < 1.0) c = worst_best / (1.0 - gamma);
-  std::vector<double> v(static_cast<std::size_t>(m.num_states()), c);
+  std::vector<double> v = huge_page_vector(static_cast<std::size_t>(m.num_states()), c);
   for (StateIndex s = 0; s < m.num_states(); ++s)
     if (m.is_terminal(s)) v[s] = 0.0;
   return v;
@@ -77,7 +80,8 @@ Solution modified_policy_iteration(const Mdp& m, const SolveOptions& options) {
   Stopwatch clock;
   Solution sol;
   sol.method = "mpi";
-  std::vector<double> v = mpi_initial_values(m), w(S), u(S);
+  std::vector<double> v = mpi_initial_values(m), w = huge_page_vector(S, 0.0),
+                      u = huge_page_vector(S, 0.0);
   Policy greedy(S, kNoRow);
   const double c = gamma / (1.0 - gamma);
   for (std::int64_t n = 1;; ++n) {

@@ -10,6 +10,7 @@
 #include "mdp/solve/end_components.hpp"
 #include "mdp/solve/parallel.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
+#include "mdp/solve/row_dot.hpp"
 #include "mdp/solve/value_iteration.hpp"
 #include "mdp/util/stopwatch.hpp"
 
@@ -33,6 +34,7 @@ std::int64_t improve_policy(const Mdp& m, const std::vector<double>& v, Policy& 
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
   const double* x = v.data();
+  const NonzeroIndex last = m.num_nonzeros() - 1;
   std::int64_t changes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel_sweep(m))
   for (StateIndex s = 0; s < S; ++s) {
@@ -44,9 +46,7 @@ std::int64_t improve_policy(const Mdp& m, const std::vector<double>& v, Policy& 
     double best = -std::numeric_limits<double>::infinity(), current = best;
     RowIndex best_row = b;
     for (RowIndex k = b; k < e; ++k) {
-      double acc = 0.0;
-      for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) acc += prob[j] * x[next[j]];
-      const double q = r[k] + gamma * acc;
+      const double q = r[k] + gamma * row_dot(prob, next, x, nz[k], nz[k + 1], last);
       if (q > best) {
         best = q;
         best_row = k;

@@ -8,6 +8,8 @@
 #include "mdp/model/error.hpp"
 #include "mdp/solve/bounds.hpp"
 #include "mdp/solve/parallel.hpp"
+#include "mdp/solve/row_dot.hpp"
+#include "mdp/util/huge_pages.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
@@ -41,6 +43,7 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
   const double* vin = v.data();
+  const NonzeroIndex last = m.num_nonzeros() - 1;
   std::int64_t changes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel_sweep(m))
   for (StateIndex s = 0; s < S; ++s) {
@@ -52,9 +55,7 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     for (RowIndex k = b; k < e; ++k) {
-      double acc = 0.0;
-      for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) acc += prob[j] * vin[next[j]];
-      const double q = r[k] + gamma * acc;
+      const double q = r[k] + gamma * row_dot(prob, next, vin, nz[k], nz[k + 1], last);
       if (q > best) {
         best = q;
         best_row = k;
@@ -83,7 +84,7 @@ Solution value_iteration(const Mdp& m, const SolveOptions& options,
   Stopwatch clock;
   Solution sol;
   sol.method = "vi";
-  std::vector<double> v(S, 0.0), next(S, 0.0);
+  std::vector<double> v = huge_page_vector(S, 0.0), next = huge_page_vector(S, 0.0);
   if (initial) {
     if (initial->size() != S)
       throw InvalidArgument("the initial value vector has " + std::to_string(initial->size()) +

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// The inner product of one transition row with a value vector, the kernel of every sweep.
+
+#include <algorithm>
+
+#include "mdp/model/types.hpp"
+
+namespace mdp {
+
+/// How many nonzeros ahead `row_dot` prefetches the gathered value.
+inline constexpr NonzeroIndex kGatherPrefetch = 32;
+
+/// Σ_j prob[j]·x[next[j]] over the nonzeros j = b .. e−1 of one row, summed in index order, so
+/// that every caller gets the same bits whatever the thread count. `last` is the index of the
+/// model's last nonzero.
+///
+/// Why the prefetch: on a large model whose successors are scattered (a random MDP with 10⁶
+/// states), the sweep's stream through P is cheap and the random gathers x[next[j]] are what it
+/// waits for — each can miss every cache. Issuing the gather `kGatherPrefetch` nonzeros ahead
+/// (across row and state boundaries: the nonzeros of a sweep are contiguous) keeps many misses
+/// in flight instead of one; it changes no arithmetic.
+inline double row_dot(const double* prob, const StateIndex* next, const double* x, NonzeroIndex b,
+                      NonzeroIndex e, NonzeroIndex last) noexcept {
+  double acc = 0.0;
+  for (NonzeroIndex j = b; j < e; ++j) {
+    __builtin_prefetch(x + next[std::min(j + kGatherPrefetch, last)]);
+    acc += prob[j] * x[next[j]];
+  }
+  return acc;
+}
+
+}  // namespace mdp
