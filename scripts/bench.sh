@@ -39,29 +39,38 @@ run() {
     --benchmark_out_format=json --benchmark_counters_tabular=false "${extra[@]}"
 }
 
-# The scaling of independent runs in the real CLI: Q-learning on random 10^5 states, 8 runs,
-# on 1 and then 2 threads. The outputs (JSON, which includes no timing) must be identical.
+# The scaling of independent runs in the real CLI: Q-learning on random 10^5 states, 8 runs of
+# 2*10^6 steps, on 1 and then 2 threads, timed whole (model, exact reference, learning, metrics,
+# output) by /usr/bin/time. The JSON outputs must be identical apart from the two fields that
+# report the threads and the learning time.
 scaling() {
   local args=(learn --problem random:states=100000 --algo q-learning --runs 8 --steps 2000000
     --seed 1 --format json)
-  local t1 t2
   echo "## scaling: mdplab ${args[*]} --threads 1|2 -> $out/scaling.json"
-  t1=$( { /usr/bin/time -f '%e %U %S %M' "$mdplab" "${args[@]}" --threads 1 >"$out/learn_t1.json"; } 2>&1 | tail -1)
-  t2=$( { /usr/bin/time -f '%e %U %S %M' "$mdplab" "${args[@]}" --threads 2 >"$out/learn_t2.json"; } 2>&1 | tail -1)
+  local t
+  for t in 1 2; do
+    /usr/bin/time -o "$out/learn_t$t.time" -f '%e %U %S %M' \
+      "$mdplab" "${args[@]}" --threads "$t" >"$out/learn_t$t.json"
+  done
   local same=false
-  if cmp -s "$out/learn_t1.json" "$out/learn_t2.json"; then same=true; fi
-  read -r w1 u1 s1 m1 <<<"$t1"
-  read -r w2 u2 s2 m2 <<<"$t2"
-  local speedup
-  speedup=$(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.3f", a / b }')
+  if cmp -s <(grep -Ev '^  "(seconds|threads)":' "$out/learn_t1.json") \
+    <(grep -Ev '^  "(seconds|threads)":' "$out/learn_t2.json"); then same=true; fi
+  local w1 u1 s1 m1 w2 u2 s2 m2 l1 l2
+  read -r w1 u1 s1 m1 <"$out/learn_t1.time"
+  read -r w2 u2 s2 m2 <"$out/learn_t2.time"
+  l1=$(grep -E '^  "seconds":' "$out/learn_t1.json" | tr -dc '0-9.')
+  l2=$(grep -E '^  "seconds":' "$out/learn_t2.json" | tr -dc '0-9.')
   cat >"$out/scaling.json" <<EOF
 {"command": "mdplab ${args[*]}",
- "threads_1": {"wall_s": $w1, "user_s": $u1, "sys_s": $s1, "max_rss_kB": $m1},
- "threads_2": {"wall_s": $w2, "user_s": $u2, "sys_s": $s2, "max_rss_kB": $m2},
- "speedup": $speedup, "identical_output": $same,
+ "threads_1": {"wall_s": $w1, "user_s": $u1, "sys_s": $s1, "max_rss_kB": $m1, "learning_s": $l1},
+ "threads_2": {"wall_s": $w2, "user_s": $u2, "sys_s": $s2, "max_rss_kB": $m2, "learning_s": $l2},
+ "speedup": $(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.3f", a / b }'),
+ "learning_speedup": $(awk -v a="$l1" -v b="$l2" 'BEGIN { printf "%.3f", a / b }'),
+ "identical_output": $same,
  "loadavg": "$(cut -d' ' -f1-3 /proc/loadavg)"}
 EOF
   cat "$out/scaling.json"
+  rm -f "$out/learn_t1.json" "$out/learn_t2.json" "$out/learn_t1.time" "$out/learn_t2.time"
   if [[ "$same" != true ]]; then
     echo "scripts/bench.sh: the outputs on 1 and 2 threads differ" >&2
     exit 1

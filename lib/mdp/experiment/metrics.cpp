@@ -1,8 +1,12 @@
 #include "mdp/experiment/metrics.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "mdp/model/error.hpp"
 
@@ -134,11 +138,39 @@ Summary summarize(std::span<const double> values) {
 MetricsSummary summarize_runs(const Mdp& m, const ExactReference& ref,
                               const ExperimentResult& result) {
   MetricsEvaluator eval(m, ref);
+  // A control run's metrics include an exact evaluation of its greedy policy (a linear solve
+  // per run), which on a large model costs as much as the learning. The runs are evaluated on
+  // the experiment's own number of threads, each into its own slot, so that `--threads` speeds
+  // this part up too and the summary (gathered below in run order) does not depend on it.
+  std::vector<RunMetrics> metrics(result.runs.size());
+  {
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto worker = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < result.runs.size();) {
+        if (!result.runs[i].started) continue;
+        try {
+          metrics[i] = eval.of(result.runs[i]);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    const std::size_t threads = std::max<std::size_t>(
+        1, std::min(static_cast<std::size_t>(std::max(result.threads, 1)), result.runs.size()));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
   MetricsSummary out;
   std::vector<double> rms, max, gaps, fractions;
-  for (const auto& run : result.runs) {
-    if (!run.started) continue;
-    const RunMetrics x = eval.of(run);
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    if (!result.runs[i].started) continue;
+    const RunMetrics& x = metrics[i];
     out.per_run.push_back(x);
     ++out.runs;
     rms.push_back(x.rms_error);
