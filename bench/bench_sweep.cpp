@@ -18,6 +18,9 @@
 //
 //   build/release/bench/mdplab_bench --benchmark_filter=Sweep
 //
+// BM_SweepJacobiLocal runs the same sweep on a model of the same shape whose successors are near
+// the diagonal, which separates the cost of streaming the matrix from that of scattered gathers.
+//
 // The 10⁷-state models (320 M nonzeros, ~6.5 GB each) are registered only with
 // MDPLAB_BENCH_HUGE=1.
 
@@ -30,11 +33,13 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/value_iteration.hpp"
 #include "mdp/util/huge_pages.hpp"
+#include "mdp/util/random.hpp"
 #include "problems/random_mdp.hpp"
 
 namespace {
@@ -52,6 +57,52 @@ const mdp::Mdp& random_model(long long states) {
     p.seed = 42;
     p.gamma = 0.95;
     cache[states] = std::make_unique<mdp::Mdp>(mdp::problems::random_mdp(p));
+    return *cache[states];
+  }
+  return *slot;
+}
+
+// The same shape (states × 4 actions × 8 successors, random probabilities and rewards) with
+// local successors: row (s, a) goes to s+1+8a .. s+8+8a (mod S). It streams exactly the bytes
+// of the random model; only the gathers v[next[j]] change, from uniformly scattered (the worst
+// case, every one a likely cache miss) to near the diagonal (cache hits). The difference
+// between the two is what the random model's scattered successors cost.
+const mdp::Mdp& local_model(long long states) {
+  static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
+  auto& slot = cache[states];
+  if (!slot) {
+    cache.clear();
+    const auto S = static_cast<mdp::StateIndex>(states);
+    mdp::MdpData d;
+    d.state_names.resize(static_cast<std::size_t>(S));
+    for (mdp::StateIndex s = 0; s < S; ++s) d.state_names[s] = "s" + std::to_string(s);
+    for (int a = 0; a < 4; ++a) d.action_names.push_back("a" + std::to_string(a));
+    d.state_rows.push_back(0);
+    d.row_nonzeros.push_back(0);
+    mdp::Rng rng(42);
+    std::vector<mdp::StateIndex> succ;
+    for (mdp::StateIndex s = 0; s < S; ++s) {
+      for (int a = 0; a < 4; ++a) {
+        succ.clear();
+        for (int i = 0; i < 8; ++i) succ.push_back((s + 1 + 8 * a + i) % S);
+        std::sort(succ.begin(), succ.end());
+        const auto first = d.probability.size();
+        double total = 0.0;
+        for (auto t : succ) {
+          d.next_state.push_back(t);
+          d.probability.push_back(rng.uniform() + 1e-3);
+          d.reward.push_back(rng.uniform());
+          total += d.probability.back();
+        }
+        for (auto j = first; j < d.probability.size(); ++j) d.probability[j] /= total;
+        d.row_action.push_back(a);
+        d.row_nonzeros.push_back(static_cast<mdp::NonzeroIndex>(d.next_state.size()));
+      }
+      d.state_rows.push_back(static_cast<mdp::RowIndex>(d.row_action.size()));
+    }
+    d.discount = 0.95;
+    d.name = "local";
+    cache[states] = std::make_unique<mdp::Mdp>(mdp::Mdp(std::move(d)));
     return *cache[states];
   }
   return *slot;
@@ -86,10 +137,10 @@ double median(std::vector<double> x) {
 
 enum class SweepKind { jacobi, gauss_seidel };
 
-void sweep_benchmark(benchmark::State& state, SweepKind kind) {
+void sweep_benchmark(benchmark::State& state, SweepKind kind, bool local = false) {
   const long long S = state.range(0);
   const int threads = static_cast<int>(state.range(1));
-  const mdp::Mdp& m = random_model(S);
+  const mdp::Mdp& m = local ? local_model(S) : random_model(S);
   const double bytes = streamed_bytes(m);
   std::vector<std::uint64_t> buffer(static_cast<std::size_t>(bytes / 8.0), 1);
   probe_seconds(buffer, threads);  // fault the pages in
@@ -137,6 +188,9 @@ void BM_SweepJacobi(benchmark::State& s) {
 void BM_SweepGaussSeidel(benchmark::State& s) {
   sweep_benchmark(s, SweepKind::gauss_seidel);
 }
+void BM_SweepJacobiLocal(benchmark::State& s) {
+  sweep_benchmark(s, SweepKind::jacobi, true);
+}
 
 // Jacobi on 1 and 2 threads (the thread-scaling of sweeps); Gauss–Seidel is sequential by
 // nature (each state reads the values just written), so it runs on one.
@@ -152,6 +206,13 @@ void gs_args(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SweepJacobi)
     ->Apply(jacobi_args)
+    ->ArgNames({"states", "threads"})
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepJacobiLocal)
+    ->Args({1'000'000, 1})
+    ->Args({1'000'000, 2})
     ->ArgNames({"states", "threads"})
     ->UseRealTime()
     ->MinTime(1.0)
