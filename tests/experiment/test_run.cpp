@@ -265,3 +265,36 @@ TEST_CASE("checkpoint metrics trace a learning curve from every thread", "[exper
   CHECK(mean[3] < mean[2]);
   CHECK(mean[3] < 0.1);
 }
+
+TEST_CASE("run summaries do not depend on the threads that evaluate them",
+          "[experiment][metrics]") {
+  // summarize_runs evaluates the runs' greedy policies on the experiment's threads; the summary
+  // must equal, field for field, one built from each run's metrics computed here one at a time.
+  const mdp::Mdp m = mdptest::problem("cliff-walk");
+  mdp::MdpEnvironment env(m, 500);
+  const auto ref = mdp::control_reference(m, env.sampler()->start_distribution());
+  mdp::LearnerConfig c;
+  c.algorithm = "q-learning";
+  mdp::ExperimentOptions o;
+  o.runs = 6;
+  o.seed = 3;
+  o.episodes = 40;  // short: the greedy policies still differ from run to run
+  for (int threads : {1, 2, 6}) {
+    o.threads = threads;
+    const auto result = mdp::run_experiment(env, c, o);
+    const auto summary = mdp::summarize_runs(m, ref, result);
+    mdp::MetricsEvaluator eval(m, ref);
+    REQUIRE(summary.per_run.size() == result.runs.size());
+    std::vector<double> rms;
+    for (std::size_t i = 0; i < result.runs.size(); ++i) {
+      const auto x = eval.of(result.runs[i]);
+      CHECK(summary.per_run[i].rms_error == x.rms_error);
+      CHECK(summary.per_run[i].max_error == x.max_error);
+      CHECK(summary.per_run[i].greedy_proper == x.greedy_proper);
+      CHECK(summary.per_run[i].greedy_value == x.greedy_value);
+      CHECK(summary.per_run[i].optimal_action_fraction == x.optimal_action_fraction);
+      rms.push_back(x.rms_error);
+    }
+    CHECK(summary.rms_error.mean == mdp::summarize(rms).mean);
+  }
+}
