@@ -244,9 +244,9 @@ class Reader {
     // Refuse before allocating: each state-action row costs its bookkeeping even when empty,
     // and a POMDP's observation model is dense.
     const double rows = static_cast<double>(states_.size) * actions_.size;
-    fixed_bytes_ = rows * kBytesPerRow +
-                   (static_cast<double>(states_.size) + actions_.size + observations_.size) *
-                       kBytesPerName;
+    fixed_bytes_ =
+        rows * kBytesPerRow +
+        (static_cast<double>(states_.size) + actions_.size + observations_.size) * kBytesPerName;
     if (pomdp_) fixed_bytes_ += rows * observations_.size * sizeof(double);
     if (fixed_bytes_ > static_cast<double>(opt_.max_memory_bytes))
       fail(pomdp_ ? observations_.line : actions_.line,

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <limits>
 #include <string_view>
 #include <utility>
 

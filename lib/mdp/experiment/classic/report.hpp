@@ -120,11 +120,11 @@ struct Table {
 
 /// One curve of a plot, with an optional band (e.g. ± 2 standard errors).
 struct Curve {
-  std::string name;            ///< legend text
-  std::vector<double> x;       ///< abscissae
-  std::vector<double> y;       ///< ordinates (NaN: no point)
-  std::vector<double> lo;      ///< lower edge of the band (empty, or the size of y)
-  std::vector<double> hi;      ///< upper edge of the band (empty, or the size of y)
+  std::string name;        ///< legend text
+  std::vector<double> x;   ///< abscissae
+  std::vector<double> y;   ///< ordinates (NaN: no point)
+  std::vector<double> lo;  ///< lower edge of the band (empty, or the size of y)
+  std::vector<double> hi;  ///< upper edge of the band (empty, or the size of y)
 };
 
 /// The data of one of the book's graphs.
