@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include <omp.h>
+
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -121,6 +123,18 @@ extern "C" void on_sigint(int) {
   if (g_interrupted.exchange(true)) std::_Exit(kExitInterrupted);
 }
 }  // namespace
+
+CLI::Option* add_threads_option(CLI::App* cmd, int& threads) {
+  return cmd
+      ->add_option("--threads,-j", threads,
+                   "Worker threads (0: one per core); results do not depend on it")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber)
+      ->each([](const std::string& value) {
+        const int t = std::stoi(value);
+        if (t > 0) omp_set_num_threads(t);
+      });
+}
 
 void install_interrupt_handler() {
   struct sigaction sa {};

@@ -62,6 +62,11 @@ nlohmann::json notes_json(const LoadedModel& model);
 /// Prints the notes to stderr, one per line, prefixed `mdplab: note: `.
 void print_notes(const LoadedModel& model);
 
+/// Adds `--threads,-j` (0: one per core) bound to `threads`. A positive value also caps the
+/// OpenMP threads of the solvers and samplers the command runs, so that `--threads 1` means one
+/// thread throughout; results never depend on it.
+CLI::Option* add_threads_option(CLI::App* cmd, int& threads);
+
 /// Installs the SIGINT handler (first Ctrl-C sets the flag; a second one exits at once).
 void install_interrupt_handler();
 /// True once Ctrl-C was pressed.

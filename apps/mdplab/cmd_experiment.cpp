@@ -355,10 +355,7 @@ void add_experiment_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed,-s", args->seed, "The seed: run i draws from Rng(seed, i)")
       ->default_val(0);
-  cmd->add_option("--threads,-j", args->threads,
-                  "Worker threads (0: one per core); results do not depend on it")
-      ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, args->threads);
   cmd->add_option("--plot", args->plot, "Write the experiment's curves to this SVG file");
   add_format_option(cmd, args->format, true);
   cmd->footer(

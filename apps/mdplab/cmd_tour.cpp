@@ -507,10 +507,7 @@ void add_tour_command(CLI::App& app) {
       "pendulum, solved exactly from a model learned from its simulator, beside Q(lambda)");
   cmd->add_flag("--quick", args->quick, "Fewer runs and episodes (a few seconds; for tests)");
   cmd->add_option("--seed,-s", args->seed, "The seed of every run")->default_val(0);
-  cmd->add_option("--threads,-j", args->threads,
-                  "Worker threads (0: one per core); results do not depend on it")
-      ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, args->threads);
   add_format_option(cmd, args->format);
   cmd->footer("Each section ends with the commands that go deeper.");
   cmd->callback([args] { run_tour(*args); });

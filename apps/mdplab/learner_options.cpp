@@ -105,10 +105,7 @@ void add_learner_options(CLI::App* cmd, LearnerOptions& o) {
       ->default_val(o.runs)
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed,-s", o.seed, "The experiment's seed")->default_val(0);
-  cmd->add_option("--threads,-j", o.threads,
-                  "Worker threads (0: one per core); results do not depend on it")
-      ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, o.threads);
   auto flag = [&](const char* name, CLI::Option* opt) {
     o.param_flags.emplace_back(name, opt);
     return opt;
