@@ -102,17 +102,9 @@ Result dyna_maze(const RunOptions& options) {
     o.seed = options.seed;
     o.threads = options.threads;
     o.episodes = kEpisodes;
-    o.on_progress = progress.callback(k);
-    if (!progress.begin(k)) {
-      res.partial = true;
-      break;
-    }
-    ExperimentResult r = run_experiment(env, config, o);
-    res.threads = r.threads;
-    if (r.partial) {
-      res.partial = true;
-      break;
-    }
+    auto staged = progress.run(k, env, config, o, res);
+    if (!staged) break;
+    ExperimentResult& r = *staged;
     mean_length.push_back(r.mean_episode_length());
     results.push_back(std::move(r));
   }

@@ -95,17 +95,9 @@ Result max_bias(const RunOptions& options) {
     o.seed = options.seed;
     o.threads = options.threads;
     o.episodes = kEpisodes;
-    o.on_progress = progress.callback(k);
-    if (!progress.begin(k)) {
-      res.partial = true;
-      break;
-    }
-    const ExperimentResult r = run_experiment(env, config, o);
-    res.threads = r.threads;
-    if (r.partial) {
-      res.partial = true;
-      break;
-    }
+    auto staged = progress.run(k, env, config, o, res);
+    if (!staged) break;
+    const ExperimentResult& r = *staged;
     std::vector<std::int64_t> count(kEpisodes, 0);
     for (const RunRecord& run : r.runs)
       for (int e = 0; e < kEpisodes; ++e)
@@ -248,16 +240,9 @@ Result max_bias(const RunOptions& options) {
       o.seed = options.seed;
       o.threads = options.threads;
       o.episodes = kEpisodes;
-      o.on_progress = progress.callback(2 + j);
-      if (!progress.begin(2 + j)) {
-        res.partial = true;
-        break;
-      }
-      const ExperimentResult r = run_experiment(eq, config, o);
-      if (r.partial) {
-        res.partial = true;
-        break;
-      }
+      auto staged = progress.run(2 + j, eq, config, o, res);
+      if (!staged) break;
+      const ExperimentResult& r = *staged;
       std::vector<std::int64_t> count(kEpisodes, 0);
       for (const RunRecord& run : r.runs)
         for (int e = 0; e < kEpisodes; ++e)

@@ -228,4 +228,21 @@ std::function<bool(std::int64_t, std::int64_t)> StageProgress::callback(std::siz
   };
 }
 
+std::optional<ExperimentResult> StageProgress::run(std::size_t i, const Environment& env,
+                                                   const LearnerConfig& config, ExperimentOptions o,
+                                                   Result& res) {
+  o.on_progress = callback(i);
+  if (!begin(i)) {
+    res.partial = true;
+    return std::nullopt;
+  }
+  ExperimentResult r = run_experiment(env, config, o);
+  res.threads = r.threads;
+  if (r.partial) {
+    res.partial = true;
+    return std::nullopt;
+  }
+  return r;
+}
+
 }  // namespace mdp::classic

@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include "mdp/experiment/run.hpp"
+
 namespace mdp::classic {
 
 /// How a check is judged (see the file notes).
@@ -201,6 +203,12 @@ class StageProgress {
   bool begin(std::size_t i);
   /// Whether a stop was requested.
   bool stopped() const noexcept { return stopped_; }
+  /// Runs stage `i`: `run_experiment(env, config, o)` reporting through this stage's callback.
+  /// Returns nothing and marks `res` partial when the experiment was stopped before or during
+  /// the stage; otherwise records the threads used in `res`.
+  std::optional<ExperimentResult> run(std::size_t i, const Environment& env,
+                                      const LearnerConfig& config, ExperimentOptions o,
+                                      Result& res);
 
  private:
   const RunOptions* options_;
