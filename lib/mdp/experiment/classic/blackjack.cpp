@@ -56,12 +56,8 @@ ExperimentInfo blackjack_info() {
 Result blackjack(const RunOptions& options) {
   const int runs = resolve_runs(options, kDefaultRuns, "blackjack");
   const Stopwatch clock;
-  Result res;
-  res.name = "blackjack";
-  res.title = "Monte Carlo ES on blackjack";
-  res.source = "Sutton & Barto (2nd ed.), Example 5.3, Figure 5.2";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(blackjack_info(), "Sutton & Barto (2nd ed.), Example 5.3, Figure 5.2",
+                            runs, options.seed);
   res.settings = {
       {"task", "blackjack, infinite deck, dealer sticks on 17, γ = 1 (problems/blackjack)"},
       {"method", "Monte Carlo ES (§5.3): exploring starts, greedy, first-visit averages"},

@@ -44,12 +44,7 @@ Result cartpole(const RunOptions& options) {
   const problems::CartPoleExperimentResult r = problems::run_cartpole_experiment(o);
   const auto& used = r.options;
 
-  Result res;
-  res.name = "cartpole";
-  res.title = cartpole_info().title;
-  res.source = cartpole_info().source;
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(cartpole_info(), cartpole_info().source, runs, options.seed);
   res.threads = r.threads;
   res.seconds = r.seconds;
   res.partial = r.partial;

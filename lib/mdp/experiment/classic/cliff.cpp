@@ -77,12 +77,8 @@ ExperimentInfo cliff_info() {
 Result cliff(const RunOptions& options) {
   const int runs = resolve_runs(options, kDefaultRuns, "cliff");
   const Stopwatch clock;
-  Result res;
-  res.name = "cliff";
-  res.title = "Sarsa versus Q-learning on the cliff walk";
-  res.source = "Sutton & Barto (2nd ed.), Example 6.6";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res =
+      start_result(cliff_info(), "Sutton & Barto (2nd ed.), Example 6.6", runs, options.seed);
   res.settings = {
       {"task", "cliff walk 4×12, −1 per move, −100 for the cliff (back to S), γ = 1"},
       {"methods", "Sarsa (§6.4), Q-learning (§6.5)"},

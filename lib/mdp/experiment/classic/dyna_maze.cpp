@@ -51,12 +51,8 @@ ExperimentInfo dyna_maze_info() {
 Result dyna_maze(const RunOptions& options) {
   const int runs = resolve_runs(options, kBookRuns, "dyna-maze");
   const Stopwatch clock;
-  Result res;
-  res.name = "dyna-maze";
-  res.title = "Dyna-Q planning on the Dyna maze";
-  res.source = "Sutton & Barto (2nd ed.), Example 8.1, Figure 8.2";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(dyna_maze_info(), "Sutton & Barto (2nd ed.), Example 8.1, Figure 8.2",
+                            runs, options.seed);
   res.settings = {{"task", "Dyna maze 6×9 (map dyna-maze), +1 on reaching G, γ = 0.95"},
                   {"method", "tabular Dyna-Q (§8.2), model = last outcome of each pair"},
                   {"planning steps n", "0, 5, 50"},

@@ -47,11 +47,8 @@ ExperimentInfo gambler_info() {
 Result gambler(const RunOptions& options) {
   resolve_runs(options, 0, "gambler");
   const Stopwatch clock;
-  Result res;
-  res.name = "gambler";
-  res.title = "Value iteration on the gambler's problem";
-  res.source = "Sutton & Barto (2nd ed.), Example 4.3, Figure 4.3";
-  res.seed = options.seed;
+  Result res = start_result(gambler_info(), "Sutton & Barto (2nd ed.), Example 4.3, Figure 4.3", 0,
+                            options.seed);
   res.settings = {{"task", "gambler's problem, goal 100, p_h = 0.4, γ = 1, reward +1 at the goal"},
                   {"sweeps", "in place, capital 1 → 99 (the value-iteration box of §4.4)"},
                   {"stopping", "when no estimate changes by more than θ = 1e-12"},

@@ -54,12 +54,8 @@ ExperimentInfo max_bias_info() {
 Result max_bias(const RunOptions& options) {
   const int runs = resolve_runs(options, kBookRuns, "max-bias");
   const Stopwatch clock;
-  Result res;
-  res.name = "max-bias";
-  res.title = "Maximisation bias: Q-learning versus Double Q-learning";
-  res.source = "Sutton & Barto (2nd ed.), Example 6.7, Figure 6.5";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(max_bias_info(), "Sutton & Barto (2nd ed.), Example 6.7, Figure 6.5",
+                            runs, options.seed);
   const problems::MaxBiasParams params;
   res.settings = {
       {"task", "A: right → end (0), left → B (0); B: " + std::to_string(params.actions) +

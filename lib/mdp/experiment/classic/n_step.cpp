@@ -38,12 +38,8 @@ ExperimentInfo n_step_info() {
 Result n_step(const RunOptions& options) {
   const int runs = resolve_runs(options, kBookRuns, "n-step");
   const Stopwatch clock;
-  Result res;
-  res.name = "n-step";
-  res.title = "n-step TD on the 19-state random walk";
-  res.source = "Sutton & Barto (2nd ed.), Example 7.1, Figure 7.2";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(n_step_info(), "Sutton & Barto (2nd ed.), Example 7.1, Figure 7.2",
+                            runs, options.seed);
   res.settings = {{"task", "random walk s1–s19, start s10, −1 left, +1 right, γ = 1"},
                   {"method", "n-step TD (§7.1), n = 1, 2, 4, …, 512"},
                   {"step sizes", "α = 0.05, 0.10, …, 1.00 (α = 0: no learning, exact)"},

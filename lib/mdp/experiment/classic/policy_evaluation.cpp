@@ -73,11 +73,8 @@ ExperimentInfo policy_evaluation_info() {
 Result policy_evaluation(const RunOptions& options) {
   resolve_runs(options, 0, "policy-evaluation");
   const Stopwatch clock;
-  Result res;
-  res.name = "policy-evaluation";
-  res.title = "Iterative policy evaluation on the 4×4 gridworld";
-  res.source = "Sutton & Barto (2nd ed.), Example 4.1, Figure 4.1";
-  res.seed = options.seed;
+  Result res = start_result(policy_evaluation_info(),
+                            "Sutton & Barto (2nd ed.), Example 4.1, Figure 4.1", 0, options.seed);
   res.settings = {{"task", "gridworld 4×4 (map sb-4.1), −1 per move, terminal corners, γ = 1"},
                   {"policy", "equiprobable random (each move 1/4)"},
                   {"sweeps", "two arrays (synchronous): v_{k+1} from v_k, eq. 4.5"},

@@ -68,4 +68,14 @@ int resolve_runs(const RunOptions& options, int default_runs, std::string_view n
   return options.runs > 0 ? options.runs : default_runs;
 }
 
+Result start_result(const ExperimentInfo& info, std::string source, int runs, std::uint64_t seed) {
+  Result res;
+  res.name = info.name;
+  res.title = info.title;
+  res.source = std::move(source);
+  res.runs = runs;
+  res.seed = seed;
+  return res;
+}
+
 }  // namespace mdp::classic

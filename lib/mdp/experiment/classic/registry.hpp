@@ -5,6 +5,7 @@
 /// runs them; other parts of mdplab (the pendulum's cart-pole study) add theirs with
 /// `register_classic_experiment`.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -38,6 +39,10 @@ struct ExperimentInfo {
   /// Runs the experiment. Throws `InvalidArgument` for bad options.
   std::function<Result(const RunOptions&)> run;
 };
+
+/// The header of a result of `info`: its name and title, the full `source` (the book's section
+/// as a reader cites it), the runs per configuration and the seed.
+Result start_result(const ExperimentInfo& info, std::string source, int runs, std::uint64_t seed);
 
 /// Every named experiment, in the order of the book.
 const std::vector<ExperimentInfo>& classic_experiments();

@@ -65,12 +65,9 @@ ExperimentInfo td_lambda_info() {
 Result td_lambda(const RunOptions& options) {
   const int runs = resolve_runs(options, kBookRuns, "td-lambda");
   const Stopwatch clock;
-  Result res;
-  res.name = "td-lambda";
-  res.title = "The λ-return, TD(λ) and true online TD(λ) on the 19-state random walk";
-  res.source = "Sutton & Barto (2nd ed.), Figures 12.3, 12.6 and 12.8";
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res =
+      start_result(td_lambda_info(), "Sutton & Barto (2nd ed.), Figures 12.3, 12.6 and 12.8", runs,
+                   options.seed);
   res.settings = {{"task", "random walk s1–s19, start s10, −1 left, +1 right, γ = 1"},
                   {"methods",
                    "offline λ-return (§12.1, eq. 12.4), TD(λ) accumulating traces (§12.2), true "

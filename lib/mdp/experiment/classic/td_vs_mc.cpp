@@ -58,12 +58,7 @@ ExperimentInfo td_vs_mc_info() {
 Result td_vs_mc(const RunOptions& options) {
   const int runs = resolve_runs(options, kBookRuns, "td-vs-mc");
   const Stopwatch clock;
-  Result res;
-  res.name = "td-vs-mc";
-  res.title = "TD(0) versus constant-α Monte Carlo on the random walk";
-  res.source = kSource;
-  res.runs = runs;
-  res.seed = options.seed;
+  Result res = start_result(td_vs_mc_info(), kSource, runs, options.seed);
 
   // The task: A … E between two terminal ends, start in C, +1 on entering the right end.
   const problems::Problem walk = problems::random_walk({5, 0.0, 1.0, 1.0});
