@@ -25,7 +25,7 @@
 #include "mdp/experiment/run.hpp"
 #include "mdp/learn/learner.hpp"
 #include "mdp/model/builder.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 namespace {
 

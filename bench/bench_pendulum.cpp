@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "mdp/solve/solver.hpp"
-#include "problems/pendulum_model.hpp"
+#include "mdp/problems/pendulum_model.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "problems/forest.hpp"
-#include "problems/random_mdp.hpp"
+#include "mdp/problems/forest.hpp"
+#include "mdp/problems/random_mdp.hpp"
 
 namespace {
 

@@ -32,8 +32,8 @@
 #include <string>
 
 #include "mdp/solve/solver.hpp"
-#include "problems/forest.hpp"
-#include "problems/gridworld.hpp"
+#include "mdp/problems/forest.hpp"
+#include "mdp/problems/gridworld.hpp"
 
 // ---- heap accounting ------------------------------------------------------------------------
 

@@ -40,7 +40,7 @@
 #include "mdp/solve/value_iteration.hpp"
 #include "mdp/util/huge_pages.hpp"
 #include "mdp/util/random.hpp"
-#include "problems/random_mdp.hpp"
+#include "mdp/problems/random_mdp.hpp"
 
 namespace {
 

@@ -1,7 +1,10 @@
-# The problem library: each problem builds an mdp::Mdp and registers itself by name.
-file(GLOB_RECURSE MDPLAB_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The problem library (target mdplab::problems, namespace mdp::problems): each problem builds an
+# mdp::Mdp or simulates an environment, and registers its name and parameters. Included as
+# <mdp/problems/NAME.hpp>; it uses only the core library.
+file(GLOB MDPLAB_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mdp/problems/*.cpp)
 add_library(mdplab_problems ${MDPLAB_PROBLEM_SOURCES})
-target_include_directories(mdplab_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_library(mdplab::problems ALIAS mdplab_problems)
+target_include_directories(mdplab_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenMP: the random generator fills its blocks of states in parallel, the pendulum samples its
 # model and flies its policies in parallel.
 target_link_libraries(mdplab_problems PUBLIC mdplab PRIVATE mdplab_options OpenMP::OpenMP_CXX)

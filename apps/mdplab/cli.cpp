@@ -87,30 +87,20 @@ std::size_t parse_size(const std::string& text) {
 }
 
 LoadedModel load_model(const ModelOptions& o) {
+  // The flags' own spellings, before the lab layer's checks in its own words.
   if (o.file.empty() == o.problem.empty())
     throw mdp::InvalidArgument("give exactly one of --model FILE and --problem NAME");
-  if (!o.problem.empty()) {
-    if (o.discount)
-      throw mdp::InvalidArgument(
-          "--discount applies to model files; a problem takes its "
-          "discount as a parameter (e.g. --problem NAME:gamma=0.9)");
-    auto p = mdp::problems::make_problem(o.problem);
-    return LoadedModel{std::move(p.mdp), std::move(p.grid), {}, o.problem, false};
-  }
-  mdp::CassandraReadOptions ro;
-  ro.row_sum_tolerance = o.file_row_tolerance;
-  ro.discount = o.discount;
-  ro.max_memory_bytes = parse_size(o.max_memory);
-  auto r = mdp::read_cassandra_file(o.file, ro);
-  LoadedModel lm{std::move(r.mdp), std::nullopt, {}, o.file, r.is_pomdp};
-  for (const auto& w : r.warnings) lm.notes.push_back(w);
-  return lm;
-}
-
-nlohmann::json notes_json(const LoadedModel& model) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const auto& n : model.notes) j.push_back(n);
-  return j;
+  if (!o.problem.empty() && o.discount)
+    throw mdp::InvalidArgument(
+        "--discount applies to model files; a problem takes its "
+        "discount as a parameter (e.g. --problem NAME:gamma=0.9)");
+  mdp::lab::ModelSource source;
+  source.file = o.file;
+  source.problem = o.problem;
+  source.file_row_tolerance = o.file_row_tolerance;
+  source.discount = o.discount;
+  if (!o.file.empty()) source.max_memory_bytes = parse_size(o.max_memory);
+  return mdp::lab::load_model(source);
 }
 
 void print_notes(const LoadedModel& model) {
@@ -196,61 +186,6 @@ void Progress::clear() {
 int& exit_code() {
   static int code = kExitOk;
   return code;
-}
-
-std::string num(double x, int precision) {
-  if (x == 0.0) return "0";
-  return fmt::format("{:.{}g}", x, precision);
-}
-
-std::string table(const std::vector<std::vector<std::string>>& rows) {
-  std::vector<std::size_t> width;
-  auto display_width = [](const std::string& s) {
-    // Count UTF-8 code points, not bytes, so arrows and box characters align; combining
-    // diacritics (U+0300–U+036F, as in P̂) take no column of their own.
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const auto c = static_cast<unsigned char>(s[i]);
-      const bool combining =
-          i + 1 < s.size() &&
-          (c == 0xCC || (c == 0xCD && static_cast<unsigned char>(s[i + 1]) <= 0xAF));
-      n += (c & 0xC0) != 0x80 && !combining;
-    }
-    return n;
-  };
-  for (const auto& row : rows)
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (width.size() <= i) width.push_back(0);
-      width[i] = std::max(width[i], display_width(row[i]));
-    }
-  auto numeric = [](const std::string& s) {
-    if (s.empty()) return false;
-    char* end = nullptr;
-    std::strtod(s.c_str(), &end);
-    return end && *end == '\0';
-  };
-  std::string out;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const auto& row = rows[r];
-    std::string line;
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      const std::size_t pad = width[i] - display_width(row[i]);
-      const bool right = r > 0 && numeric(row[i]);
-      if (i) line += "  ";
-      if (right)
-        line += std::string(pad, ' ') + row[i];
-      else
-        line += row[i] + (i + 1 < row.size() ? std::string(pad, ' ') : "");
-    }
-    out += line + '\n';
-    if (r == 0) {
-      std::string rule;
-      for (std::size_t i = 0; i < width.size(); ++i)
-        rule += (i ? "  " : "") + std::string(width[i], '-');
-      out += rule + '\n';
-    }
-  }
-  return out;
 }
 
 }  // namespace mdplab

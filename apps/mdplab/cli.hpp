@@ -10,10 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/model_source.hpp"
 #include "mdp/model/mdp.hpp"
-#include "problems/registry.hpp"
 
 namespace mdplab {
+
+// The CLI prints what the lab layer computes and formats: its names are the CLI's vocabulary.
+using namespace mdp::lab;
 
 /// Exit codes of the tool.
 enum ExitCode : int {
@@ -44,20 +48,8 @@ std::size_t parse_size(const std::string& text);
 /// Adds `--model`, `--problem` and `--row-tolerance` to `cmd` (exactly one source is required).
 void add_model_options(CLI::App* cmd, ModelOptions& options);
 
-/// A model ready to solve, with what the user should be told about how it was read.
-struct LoadedModel {
-  mdp::Mdp mdp;                                   ///< the model
-  std::optional<mdp::problems::GridLayout> grid;  ///< layout, for grid problems
-  std::vector<std::string> notes;                 ///< warnings and remarks (file:line: ...)
-  std::string source;                             ///< the file name or problem spec
-  bool is_pomdp = false;                          ///< read from a POMDP file
-};
-
-/// Reads or builds the model (throws mdp::Error on bad input).
+/// Reads or builds the model (throws mdp::Error on bad input, naming the flags at fault).
 LoadedModel load_model(const ModelOptions& options);
-
-/// The notes as JSON strings.
-nlohmann::json notes_json(const LoadedModel& model);
 
 /// Prints the notes to stderr, one per line, prefixed `mdplab: note: `.
 void print_notes(const LoadedModel& model);
@@ -98,12 +90,5 @@ class Progress {
 
 /// The exit code the current command asks for (set by commands, returned by main).
 int& exit_code();
-
-/// Formats a double the way tables show it: up to `precision` significant digits.
-std::string num(double x, int precision = 6);
-
-/// Pads or aligns a table: each row is a list of cells; the first row is the header.
-/// Numeric-looking cells are right-aligned.
-std::string table(const std::vector<std::vector<std::string>>& rows);
 
 }  // namespace mdplab

@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
-#include "policy_file.hpp"
+#include "mdp/lab/policy_file.hpp"
 
 namespace mdplab {
 

@@ -11,9 +11,9 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "mdp/experiment/classic/registry.hpp"
+#include "mdp/lab/classic/registry.hpp"
 #include "mdp/model/error.hpp"
-#include "svg_plot.hpp"
+#include "mdp/lab/svg_plot.hpp"
 
 namespace mdplab {
 

@@ -1,6 +1,6 @@
 // mdplab experiment cartpole: Q-learning on the tabular cart-pole, constant epsilon vs GLIE and
 // zero vs optimistic initial values. The experiment itself is the library function
-// mdp::problems::run_cartpole_experiment; this file only parses flags and prints.
+// mdp::lab::run_cartpole_experiment; this file only parses flags and prints.
 //
 // `mdplab experiment` is the named-experiment command of issue 6; until that lands this file
 // creates it, and it adds `cartpole` to whichever file creates it first.
@@ -11,18 +11,18 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "problems/cartpole_experiment.hpp"
+#include "mdp/lab/cartpole_experiment.hpp"
 
 namespace mdplab {
 
 namespace {
 
 struct CartPoleArgs {
-  mdp::problems::CartPoleExperimentOptions o;
+  mdp::lab::CartPoleExperimentOptions o;
   Format format = Format::text;
 };
 
-nlohmann::json result_json(const mdp::problems::CartPoleExperimentResult& r) {
+nlohmann::json result_json(const mdp::lab::CartPoleExperimentResult& r) {
   const auto& o = r.options;
   nlohmann::json j;
   j["experiment"] = "cartpole";
@@ -59,7 +59,7 @@ nlohmann::json result_json(const mdp::problems::CartPoleExperimentResult& r) {
   return j;
 }
 
-void print_text(const mdp::problems::CartPoleExperimentResult& r) {
+void print_text(const mdp::lab::CartPoleExperimentResult& r) {
   const auto& o = r.options;
   std::cout << fmt::format(
       "cartpole: Gymnasium CartPole constants, {} bins per variable ({} cells + END), "
@@ -102,7 +102,7 @@ void run_cartpole(CartPoleArgs& a) {
     progress.update(static_cast<double>(done), static_cast<double>(total), "episodes");
     return !interrupted();
   };
-  const auto r = mdp::problems::run_cartpole_experiment(a.o);
+  const auto r = mdp::lab::run_cartpole_experiment(a.o);
   progress.clear();
   if (a.format == Format::json)
     std::cout << result_json(r).dump(2) << '\n';

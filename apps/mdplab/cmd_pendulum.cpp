@@ -12,14 +12,14 @@
 #include "commands.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
-#include "pendulum_json.hpp"
-#include "problems/pendulum_study.hpp"
+#include "mdp/lab/pendulum_json.hpp"
+#include "mdp/lab/pendulum_study.hpp"
 
 namespace mdplab {
 
 namespace {
 
-using mdp::problems::PendulumModelSource;
+using mdp::lab::PendulumModelSource;
 using mdp::problems::PendulumTask;
 using mdp::problems::PendulumTaskKind;
 
@@ -100,7 +100,7 @@ nlohmann::json count_json(double x) {
   return x;
 }
 
-nlohmann::json learner_json(const mdp::problems::QLambdaResult& q, bool balance) {
+nlohmann::json learner_json(const mdp::lab::QLambdaResult& q, bool balance) {
   auto opt = [](std::int64_t x) { return x >= 0 ? nlohmann::json(x) : nlohmann::json(nullptr); };
   nlohmann::json qj;
   qj["episodes"] = q.episodes;
@@ -129,7 +129,7 @@ nlohmann::json learner_json(const mdp::problems::QLambdaResult& q, bool balance)
 
 }  // namespace
 
-nlohmann::json pendulum_result_json(const mdp::problems::PendulumStudyResult& r) {
+nlohmann::json pendulum_result_json(const mdp::lab::PendulumStudyResult& r) {
   const bool balance = r.task.kind == PendulumTaskKind::balance;
   const auto& mb = r.model;
   nlohmann::json j;
@@ -190,7 +190,7 @@ nlohmann::json pendulum_result_json(const mdp::problems::PendulumStudyResult& r)
   if (!r.q_lambda.empty()) {
     // The fields are medians over the learners (with one learner, that learner's numbers);
     // "per_learner" has each learner in full.
-    const auto q = mdp::problems::summarize(r.q_lambda);
+    const auto q = mdp::lab::summarize(r.q_lambda);
     nlohmann::json qj;
     qj["states"] = mb.states;
     qj["actions"] = mb.actions;
@@ -230,7 +230,7 @@ nlohmann::json pendulum_result_json(const mdp::problems::PendulumStudyResult& r)
 
 namespace {
 
-void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs& a) {
+void print_text(const mdp::lab::PendulumStudyResult& r, const PendulumArgs& a) {
   const bool balance = r.task.kind == PendulumTaskKind::balance;
   const auto& mb = r.model;
   const auto& sim = r.task.simulator;
@@ -344,7 +344,7 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
            q.flight.flights ? fmt::format("{:.3f}", q.flight.mean_abs_theta_last_10s) : "-"});
     }
     if (L > 1) {
-      const auto q = mdp::problems::summarize(r.q_lambda);
+      const auto q = mdp::lab::summarize(r.q_lambda);
       rows.push_back({fmt::format("Q(lambda), median of {}", L),
                       thousands(std::lround(q.transitions)), num(q.episodes),
                       std::to_string(mb.states), "-", "-", "-",
@@ -385,7 +385,7 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
            flown ? fmt::format("{:.3f}", q.flight.mean_reward_per_step) : "-"});
     }
     if (L > 1) {
-      const auto q = mdp::problems::summarize(r.q_lambda);
+      const auto q = mdp::lab::summarize(r.q_lambda);
       rows.push_back(
           {fmt::format("Q(lambda), median of {} at the end", L),
            thousands(std::lround(q.transitions)), num(q.episodes), std::to_string(mb.states), "-",
@@ -399,7 +399,7 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
 }
 
 void run_pendulum(const PendulumArgs& a) {
-  mdp::problems::PendulumStudyOptions o;
+  mdp::lab::PendulumStudyOptions o;
   if (a.task == "balance")
     o.task = PendulumTask::balance();
   else if (a.task == "swingup")
@@ -407,7 +407,7 @@ void run_pendulum(const PendulumArgs& a) {
   else
     throw mdp::InvalidArgument("unknown task '" + a.task + "' (choices: balance, swingup)");
   const bool balance = o.task.kind == PendulumTaskKind::balance;
-  o.source = mdp::problems::parse_model_source(a.model);
+  o.source = mdp::lab::parse_model_source(a.model);
   if (!a.forces.empty()) o.task.forces = mdp::problems::parse_force_list(a.forces);
   o.task.simulator.noise = a.noise;
   o.task.angle_cells = a.angle_cells;
@@ -448,7 +448,7 @@ void run_pendulum(const PendulumArgs& a) {
       progress.update(fmt::format("{}: {}", stage, done));
     return !interrupted();
   };
-  const auto r = mdp::problems::run_pendulum_study(o);
+  const auto r = mdp::lab::run_pendulum_study(o);
   progress.clear();
   if (a.format == Format::json)
     std::cout << pendulum_result_json(r).dump(2) << '\n';

@@ -13,7 +13,7 @@
 #include "mdp/solve/finite_horizon.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
-#include "render.hpp"
+#include "mdp/lab/render.hpp"
 
 namespace mdplab {
 

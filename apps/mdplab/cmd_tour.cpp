@@ -20,9 +20,9 @@
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "render.hpp"
-#include "tour_pendulum.hpp"
-#include "tour_text.hpp"
+#include "mdp/lab/render.hpp"
+#include "mdp/lab/tour_pendulum.hpp"
+#include "mdp/lab/tour_text.hpp"
 
 namespace mdplab {
 

@@ -14,7 +14,7 @@
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "svg_plot.hpp"
+#include "mdp/lab/svg_plot.hpp"
 
 namespace mdplab {
 

@@ -15,7 +15,7 @@
 #include "mdp/experiment/comparison.hpp"
 #include "mdp/experiment/reference.hpp"
 #include "mdp/model/mdp.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 namespace mdplab {
 

@@ -9,7 +9,7 @@
 
 #include "cli.hpp"
 #include "mdp/experiment/metrics.hpp"
-#include "svg_plot.hpp"
+#include "mdp/lab/svg_plot.hpp"
 
 namespace mdplab {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "render.hpp"
+#include "mdp/lab/render.hpp"
 
 namespace mdplab {
 

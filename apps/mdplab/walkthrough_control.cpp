@@ -14,7 +14,7 @@
 #include "mdp/learn/control_trace.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
-#include "render.hpp"
+#include "mdp/lab/render.hpp"
 #include "walkthrough.hpp"
 
 namespace mdplab {

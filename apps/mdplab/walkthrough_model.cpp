@@ -13,7 +13,7 @@
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
 #include "mdp/sysid/sampling_trace.hpp"
-#include "problems/pendulum_model.hpp"
+#include "mdp/problems/pendulum_model.hpp"
 #include "walkthrough.hpp"
 
 namespace mdplab {

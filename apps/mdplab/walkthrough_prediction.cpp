@@ -9,7 +9,7 @@
 #include "mdp/learn/prediction_trace.hpp"
 #include "mdp/model/error.hpp"
 #include "walkthrough.hpp"
-#include "walkthrough_input.hpp"
+#include "mdp/lab/walkthrough_input.hpp"
 
 namespace mdplab {
 

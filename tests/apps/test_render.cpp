@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "problems/registry.hpp"
-#include "render.hpp"
+#include "mdp/problems/registry.hpp"
+#include "mdp/lab/render.hpp"
 
 using namespace mdplab;
 

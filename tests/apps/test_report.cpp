@@ -11,7 +11,7 @@
 
 #include "compare_report.hpp"
 #include "html_report.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdplab;
 

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "svg_plot.hpp"
+#include "mdp/lab/svg_plot.hpp"
 
 using namespace mdplab::plot;
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 namespace mdptest {
 

@@ -9,7 +9,7 @@
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 namespace {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/blackjack.hpp"
-#include "problems/dp_reference.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/blackjack.hpp"
+#include "mdp/problems/dp_reference.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "mdp/model/mdp.hpp"
-#include "problems/car_rental.hpp"
-#include "problems/dp_reference.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/car_rental.hpp"
+#include "mdp/problems/dp_reference.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdp;
 

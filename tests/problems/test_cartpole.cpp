@@ -5,11 +5,12 @@
 
 #include <cmath>
 
-#include "problems/cartpole.hpp"
-#include "problems/cartpole_environment.hpp"
-#include "problems/cartpole_experiment.hpp"
+#include "mdp/lab/cartpole_experiment.hpp"
+#include "mdp/problems/cartpole.hpp"
+#include "mdp/problems/cartpole_environment.hpp"
 
 using namespace mdp::problems;
+using namespace mdp::lab;
 
 TEST_CASE("cartpole step is Gymnasium's explicit Euler on the Lagrangian dynamics",
           "[problems][cartpole]") {

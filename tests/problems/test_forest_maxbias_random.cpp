@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "mdp/model/error.hpp"
-#include "problems/dp_reference.hpp"
-#include "problems/forest.hpp"
-#include "problems/max_bias.hpp"
-#include "problems/random_mdp.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/dp_reference.hpp"
+#include "mdp/problems/forest.hpp"
+#include "mdp/problems/max_bias.hpp"
+#include "mdp/problems/random_mdp.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdp;
 

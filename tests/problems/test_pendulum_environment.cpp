@@ -5,11 +5,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "mdp/lab/pendulum_qlambda.hpp"
 #include "mdp/learn/learner.hpp"
-#include "problems/pendulum_environment.hpp"
-#include "problems/pendulum_qlambda.hpp"
+#include "mdp/problems/pendulum_environment.hpp"
 
 using namespace mdp::problems;
+using namespace mdp::lab;
 
 TEST_CASE("pendulum environment replays the simulator", "[problems][pendulum][env]") {
   const PendulumTask task = PendulumTask::balance();

@@ -14,9 +14,9 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/value_iteration.hpp"
-#include "problems/pendulum_model.hpp"
-#include "problems/pendulum_sysid.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/pendulum_model.hpp"
+#include "mdp/problems/pendulum_sysid.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdp::problems;
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "problems/pendulum.hpp"
+#include "mdp/problems/pendulum.hpp"
 
 using mdp::problems::integrate_rk4;
 using mdp::problems::PendulumPlant;

@@ -8,7 +8,7 @@
 #include <regex>
 
 #include "mdp/model/error.hpp"
-#include "problems/pendulum_task.hpp"
+#include "mdp/problems/pendulum_task.hpp"
 
 using namespace mdp::problems;
 constexpr double kPi = std::numbers::pi;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "mdp/model/error.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 using namespace mdp;
 

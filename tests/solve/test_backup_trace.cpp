@@ -8,7 +8,7 @@
 #include "mdp/solve/backup_trace.hpp"
 #include "mdp/solve/policy_iteration.hpp"
 #include "mdp/solve/value_iteration.hpp"
-#include "problems/recycling_robot.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 #include "support/random_mdp.hpp"
 
 using namespace mdp;

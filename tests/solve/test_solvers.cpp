@@ -10,7 +10,7 @@
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
-#include "problems/recycling_robot.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 #include "support/random_mdp.hpp"
 
 using namespace mdp;

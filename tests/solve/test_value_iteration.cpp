@@ -4,7 +4,7 @@
 #include "mdp/model/builder.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/value_iteration.hpp"
-#include "problems/recycling_robot.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 
 using namespace mdp;
 

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "mdp/sysid/sampling_trace.hpp"
-#include "problems/pendulum_model.hpp"
+#include "mdp/problems/pendulum_model.hpp"
 
 using namespace mdp;
 

@@ -1,0 +1,113 @@
+#include "mdp/lab/classic/n_step.hpp"
+
+#include <cmath>
+
+#include "mdp/env/mdp_environment.hpp"
+#include "mdp/lab/classic/walk19.hpp"
+#include "mdp/util/stopwatch.hpp"
+
+namespace mdp::classic {
+
+namespace {
+
+constexpr int kBookRuns = 100;
+constexpr int kEpisodes = 10;
+constexpr double kLowest = 0.26, kLowestReading = 0.02;  // Figure 7.2's lowest point
+
+}  // namespace
+
+ExperimentInfo n_step_info() {
+  ExperimentInfo i;
+  i.name = "n-step";
+  i.title = "n-step TD on the 19-state random walk";
+  i.source = "Example 7.1, Figure 7.2";
+  i.description =
+      "The 19-state random walk (−1 on the left, +1 on the right, γ = 1, V = 0 initially). "
+      "n-step TD for n = 1, 2, 4, …, 512 and α from 0 to 1: the RMS error over the 19 states at "
+      "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
+  i.default_runs = kBookRuns;
+  i.typical_time = "about 2 s";
+  i.published = {
+      {"error at α = 0 (every n)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
+      {"which n", "intermediate n perform best", "text", "§7.1"},
+      {"lowest error of the figure", "about 0.26, at n = 4 or 8", "reading", "Figure 7.2, ±0.02"}};
+  i.run = [](const RunOptions& o) { return n_step(o); };
+  return i;
+}
+
+Result n_step(const RunOptions& options) {
+  const int runs = resolve_runs(options, kBookRuns, "n-step");
+  const Stopwatch clock;
+  Result res = start_result(n_step_info(), "Sutton & Barto (2nd ed.), Example 7.1, Figure 7.2",
+                            runs, options.seed);
+  res.settings = {{"task", "random walk s1–s19, start s10, −1 left, +1 right, γ = 1"},
+                  {"method", "n-step TD (§7.1), n = 1, 2, 4, …, 512"},
+                  {"step sizes", "α = 0.05, 0.10, …, 1.00 (α = 0: no learning, exact)"},
+                  {"initial values", "V = 0"},
+                  {"measure", "RMS error over the 19 states at the end of each of the first " +
+                                  std::to_string(kEpisodes) + " episodes, averaged"},
+                  {"runs", std::to_string(runs) + " per (n, α) (the book: 100)"}};
+
+  const Walk19 walk = walk19();
+  const MdpEnvironment env(walk.mdp);
+  const double zero = zero_alpha_error(walk);
+  res.checks.push_back(exact_check("true-values", "true values: policy evaluation vs (k − 10)/10",
+                                   0.0, walk.truth_deviation, 1e-12, "Example 7.1"));
+  res.checks.push_back(exact_check("alpha-0", "error at α = 0 (V = 0, every n)", std::sqrt(0.3),
+                                   zero, 1e-12, "Figure 7.2's curves start at 0.55"));
+
+  const std::vector<StudyMethod> methods = n_step_methods(walk);
+  const std::vector<double> alphas = study_alphas();
+  StageProgress progress(options, std::vector<double>(methods.size() * alphas.size(), 1.0));
+  const std::vector<StudyCurve> curves = alpha_study(env, methods, alphas, walk.truth, runs,
+                                                     kEpisodes, options, progress, 0, &res.threads);
+  res.partial = curves.size() < methods.size();
+  res.plots.push_back(study_plot("error-vs-alpha",
+                                 "Figure 7.2: performance of n-step TD on the 19-state random walk",
+                                 curves, zero));
+  res.tables.push_back(study_table("best", "Each n at its best α", curves));
+  res.tables.push_back(study_grid("grid", "Average RMS error for every n and α", curves));
+
+  if (!res.partial) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < curves.size(); ++k)
+      if (best_alpha(curves[k]).second < best_alpha(curves[best]).second) best = k;
+    const auto [ia, lowest] = best_alpha(curves[best]);
+    const int best_n = methods[best].config.n;
+    res.checks.push_back(statistical_check(
+        "lowest-error",
+        "lowest error (" + curves[best].label +
+            ", α = " + format_number(curves[best].alphas[ia], 3) + ")",
+        kLowest, kLowestReading, "Figure 7.2 (read ±0.02)", curves[best].error[ia], kBookRuns));
+    res.checks.push_back(claim_check("lowest-n", "n of the lowest error", "4 or 8",
+                                     std::to_string(best_n), best_n == 4 || best_n == 8,
+                                     "Figure 7.2 (reading)", "the n whose best α is lowest"));
+    // "Intermediate n performed best": the best n is neither extreme, and both extremes (n = 1,
+    // TD(0), and n = 512, Monte Carlo for these 10 episodes) are worse at their own best α.
+    auto margin = [&](std::size_t k) {
+      const auto [i, e] = best_alpha(curves[k]);
+      std::vector<double> d;
+      for (int r = 0; r < runs; ++r)
+        d.push_back(curves[k].runs[i][static_cast<std::size_t>(r)] -
+                    curves[best].runs[ia][static_cast<std::size_t>(r)]);
+      const MeanEstimate m = estimate(d);
+      return m.standard_error() > 0 ? m.mean / m.standard_error() : 0.0;
+    };
+    const double z1 = margin(0), zmax = margin(curves.size() - 1);
+    res.checks.push_back(significance_claim(
+        "intermediate-n", "intermediate n best", "intermediate n perform best",
+        "best n = " + std::to_string(best_n) + "; n = 1 worse by " + format_number(z1, 3) +
+            " SE, n = 512 by " + format_number(zmax, 3) + " SE",
+        std::min(z1, zmax), "§7.1",
+        "1 < best n < 512, and the smaller margin by which n = 1 and n = 512 (each at its best "
+        "α) are worse, paired runs",
+        best_n > 1 && best_n < 512));
+  }
+  res.notes.push_back(
+      "The lowest point is a minimum over 200 noisy means, which biases it slightly low.");
+  res.notes.push_back("Run i of every (n, α) draws from Rng(seed, i).");
+  res.seconds = clock.seconds();
+  return res;
+}
+
+}  // namespace mdp::classic

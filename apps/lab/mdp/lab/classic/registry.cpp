@@ -1,0 +1,81 @@
+#include "mdp/lab/classic/registry.hpp"
+
+#include "mdp/lab/classic/blackjack.hpp"
+#include "mdp/lab/classic/cartpole.hpp"
+#include "mdp/lab/classic/cliff.hpp"
+#include "mdp/lab/classic/dyna_maze.hpp"
+#include "mdp/lab/classic/gambler.hpp"
+#include "mdp/lab/classic/max_bias.hpp"
+#include "mdp/lab/classic/n_step.hpp"
+#include "mdp/lab/classic/policy_evaluation.hpp"
+#include "mdp/lab/classic/td_lambda.hpp"
+#include "mdp/lab/classic/td_vs_mc.hpp"
+#include "mdp/model/error.hpp"
+
+namespace mdp::classic {
+
+namespace {
+
+std::vector<ExperimentInfo>& registry() {
+  // The book's, in its order; then mdplab's own.
+  static std::vector<ExperimentInfo> all{policy_evaluation_info(),
+                                         gambler_info(),
+                                         blackjack_info(),
+                                         td_vs_mc_info(),
+                                         cliff_info(),
+                                         max_bias_info(),
+                                         n_step_info(),
+                                         dyna_maze_info(),
+                                         td_lambda_info(),
+                                         cartpole_info()};
+  return all;
+}
+
+}  // namespace
+
+const std::vector<ExperimentInfo>& classic_experiments() {
+  return registry();
+}
+
+const ExperimentInfo& find_classic_experiment(std::string_view name) {
+  for (const auto& e : registry())
+    if (e.name == name) return e;
+  std::string known;
+  for (const auto& e : registry()) known += (known.empty() ? "" : ", ") + e.name;
+  throw InvalidArgument("unknown experiment '" + std::string(name) + "' (known: " + known +
+                        "; see mdplab experiment --list)");
+}
+
+void register_classic_experiment(ExperimentInfo info) {
+  if (info.name.empty()) throw InvalidArgument("an experiment needs a name");
+  if (!info.run) throw InvalidArgument("experiment '" + info.name + "' has no run function");
+  for (const auto& e : registry())
+    if (e.name == info.name)
+      throw InvalidArgument("an experiment called '" + info.name + "' is already registered");
+  registry().push_back(std::move(info));
+}
+
+int resolve_runs(const RunOptions& options, int default_runs, std::string_view name) {
+  if (options.runs < 0)
+    throw InvalidArgument("the number of runs must be positive, got " +
+                          std::to_string(options.runs));
+  if (default_runs == 0) {
+    if (options.runs > 0)
+      throw InvalidArgument("experiment '" + std::string(name) +
+                            "' is exact dynamic programming: it has no runs (drop --runs)");
+    return 0;
+  }
+  return options.runs > 0 ? options.runs : default_runs;
+}
+
+Result start_result(const ExperimentInfo& info, std::string source, int runs, std::uint64_t seed) {
+  Result res;
+  res.name = info.name;
+  res.title = info.title;
+  res.source = std::move(source);
+  res.runs = runs;
+  res.seed = seed;
+  return res;
+}
+
+}  // namespace mdp::classic
