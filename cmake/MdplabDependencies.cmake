@@ -11,14 +11,8 @@ find_package(Threads REQUIRED)
 find_package(NLopt 2.7 CONFIG REQUIRED
              PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
 
-# SuiteSparse 5.12 ships no CMake config and no pkg-config file.
-find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(UMFPACK_LIBRARY umfpack REQUIRED)
-if(NOT TARGET SuiteSparse::UMFPACK)
-  add_library(SuiteSparse::UMFPACK UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::UMFPACK PROPERTIES
-    IMPORTED_LOCATION "${UMFPACK_LIBRARY}" INTERFACE_INCLUDE_DIRECTORIES "${UMFPACK_INCLUDE_DIR}")
-endif()
+# SuiteSparse 5.12 ships no CMake config and no pkg-config file: cmake/FindUMFPACK.cmake.
+find_package(UMFPACK MODULE REQUIRED)
 
 # COIN-OR Clp: pkg-config only.
 find_package(PkgConfig REQUIRED)

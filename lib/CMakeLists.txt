@@ -3,8 +3,9 @@
 file(GLOB_RECURSE MDPLAB_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mdp/*.cpp)
 add_library(mdplab ${MDPLAB_LIB_SOURCES})
 add_library(mdplab::mdplab ALIAS mdplab)
-target_include_directories(mdplab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mdplab PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mdplab
   PUBLIC Eigen3::Eigen
-  PRIVATE mdplab_options SuiteSparse::UMFPACK NLopt::nlopt_cxx PkgConfig::CLP OpenMP::OpenMP_CXX
-          Threads::Threads)
+  PRIVATE $<BUILD_INTERFACE:mdplab_options> SuiteSparse::UMFPACK NLopt::nlopt_cxx PkgConfig::CLP
+          OpenMP::OpenMP_CXX Threads::Threads)

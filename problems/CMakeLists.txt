@@ -4,7 +4,9 @@
 file(GLOB MDPLAB_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mdp/problems/*.cpp)
 add_library(mdplab_problems ${MDPLAB_PROBLEM_SOURCES})
 add_library(mdplab::problems ALIAS mdplab_problems)
-target_include_directories(mdplab_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mdplab_problems PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # OpenMP: the random generator fills its blocks of states in parallel, the pendulum samples its
 # model and flies its policies in parallel.
-target_link_libraries(mdplab_problems PUBLIC mdplab PRIVATE mdplab_options OpenMP::OpenMP_CXX)
+target_link_libraries(mdplab_problems PUBLIC mdplab
+                                      PRIVATE $<BUILD_INTERFACE:mdplab_options> OpenMP::OpenMP_CXX)

@@ -5,6 +5,8 @@
 file(GLOB_RECURSE MDPLAB_LAB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mdp/lab/*.cpp)
 add_library(mdplab_lab ${MDPLAB_LAB_SOURCES})
 add_library(mdplab::lab ALIAS mdplab_lab)
-target_include_directories(mdplab_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mdplab_lab PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mdplab_lab PUBLIC mdplab mdplab_problems nlohmann_json::nlohmann_json
-                                 PRIVATE mdplab_options fmt::fmt OpenMP::OpenMP_CXX)
+                                 PRIVATE $<BUILD_INTERFACE:mdplab_options> fmt::fmt
+                                         OpenMP::OpenMP_CXX)
