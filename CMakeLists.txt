@@ -13,11 +13,19 @@ endif()
 option(MDPLAB_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MDPLAB_BUILD_BENCH "Build the Google Benchmark suite (bench/)" ON)
 option(MDPLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Unity builds compile each target's sources in batches of CMAKE_UNITY_BUILD_BATCH_SIZE (8):
+# the headers (the standard library, Eigen, Catch2, CLI11, json) are parsed and their templates
+# instantiated once per batch instead of once per file, which roughly halves a fresh build.
+# -DCMAKE_UNITY_BUILD=OFF builds file by file (docs/reliability.md, "Build time").
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 # The real model files kept beside the repository (../shared/data); tests skip with a message
 # when the folder is absent.
 set(MDPLAB_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared Cassandra model files used by some tests")
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MdplabDependencies)
 include(MdplabWarnings)
@@ -25,6 +33,7 @@ include(MdplabWarnings)
 add_subdirectory(lib)
 add_subdirectory(problems)
 add_subdirectory(apps)
+include(MdplabInstall)
 
 if(MDPLAB_BUILD_TESTS)
   enable_testing()
@@ -34,3 +43,11 @@ if(MDPLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(docs)
+
+include(MdplabUnity)
+foreach(target mdplab mdplab_problems mdplab_lab mdplab_cli mdplab_tests mdplab_cli_tests
+               mdplab_app_tests mdplab_bench)
+  if(TARGET ${target})
+    mdplab_unity_skips(${target})
+  endif()
+endforeach()

@@ -6,6 +6,9 @@ target_compile_options(mdplab_options INTERFACE -Wall -Wextra -Wpedantic -Wshado
 if(MDPLAB_SANITIZE)
   # -O1 keeps the sanitized suite within minutes (Eigen at -O0 is tens of times slower) while
   # still reporting exact lines; _GLIBCXX_ASSERTIONS adds bounds checks to the standard library.
+  # The asan preset compiles with -g1 (CMAKE_CXX_FLAGS_DEBUG): line tables and function names,
+  # all a sanitizer report's stack needs, without the variable descriptions of -g that make the
+  # compile and the link slower.
   target_compile_options(mdplab_options INTERFACE -O1 -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_compile_definitions(mdplab_options INTERFACE _GLIBCXX_ASSERTIONS)

@@ -22,8 +22,9 @@ else()
 endif()
 
 # Every public name of lib/ and problems/ must be documented: this test runs Doxygen and fails
-# on any warning (an undocumented member, a broken reference).
-if(DOXYGEN_FOUND AND MDPLAB_BUILD_TESTS)
+# on any warning (an undocumented member, a broken reference). The sanitizer build leaves it to
+# the Release suite: Doxygen reads the sources, it runs none of mdplab's code.
+if(DOXYGEN_FOUND AND MDPLAB_BUILD_TESTS AND NOT MDPLAB_SANITIZE)
   add_test(NAME "docs: doxygen has no warnings"
            COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE}
                    -DDOXYFILE=${CMAKE_CURRENT_BINARY_DIR}/Doxyfile.docs

@@ -1,3 +1,5 @@
+# Catch2 is parsed once per target (precompiled header) and the files are compiled in unity
+# batches (CMAKE_UNITY_BUILD, see the top CMakeLists.txt).
 # One Catch2 executable for the library and problem tests (each TEST_CASE becomes a CTest test),
 # and one for the command-line tests, which run the real mdplab binary.
 find_package(Catch2 2 CONFIG REQUIRED)
@@ -17,6 +19,7 @@ target_compile_definitions(mdplab_tests PRIVATE
   MDPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mdplab_tests PRIVATE mdplab mdplab_problems mdplab_lab mdplab_options
                                            Catch2::Catch2WithMain OpenMP::OpenMP_CXX)
+target_precompile_headers(mdplab_tests PRIVATE <catch2/catch.hpp> <cmath> <string> <vector>)
 catch_discover_tests(mdplab_tests TEST_PREFIX "unit: ")
 
 file(GLOB MDPLAB_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -30,6 +33,8 @@ target_compile_definitions(mdplab_cli_tests PRIVATE
 target_link_libraries(mdplab_cli_tests PRIVATE mdplab_options nlohmann_json::nlohmann_json
                                                Catch2::Catch2WithMain)
 add_dependencies(mdplab_cli_tests mdplab_app)
+target_precompile_headers(mdplab_cli_tests PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp> <string>
+                                                   <vector>)
 catch_discover_tests(mdplab_cli_tests TEST_PREFIX "cli: ")
 
 # App-level pieces (rendering, plots, reports) tested without running the binary.
@@ -40,5 +45,17 @@ target_compile_definitions(mdplab_app_tests PRIVATE
   MDPLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MDPLAB_SHARED_DATA_DIR="${MDPLAB_SHARED_DATA_DIR}")
 target_link_libraries(mdplab_app_tests PRIVATE mdplab_cli mdplab_options Catch2::Catch2WithMain)
+target_precompile_headers(mdplab_app_tests PRIVATE <catch2/catch.hpp> <string> <vector>)
 catch_discover_tests(mdplab_app_tests TEST_PREFIX "app: ")
 add_subdirectory(layers)
+
+# The CMake package: install into a scratch prefix, build tests/package/ against it, run it.
+# Not in the sanitizer build: it checks the install and the package config, no sanitized code
+# (and the consumer would need the sanitizer flags that mdplab_options keeps private).
+if(NOT MDPLAB_SANITIZE)
+  add_test(NAME "package: find_package(mdplab) from an install, built and run"
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
+endif()
