@@ -8,14 +8,14 @@ file(GLOB_RECURSE MDPLAB_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/solve/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/learn/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/problems/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/sysid/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lab/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/sysid/*.cpp)
 add_executable(mdplab_tests ${MDPLAB_UNIT_TEST_SOURCES})
 target_include_directories(mdplab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mdplab_tests PRIVATE
   MDPLAB_SHARED_DATA_DIR="${MDPLAB_SHARED_DATA_DIR}"
   MDPLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MDPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(mdplab_tests PRIVATE mdplab mdplab_problems mdplab_lab mdplab_options
+target_link_libraries(mdplab_tests PRIVATE mdplab mdplab_problems mdplab_options
                                            Catch2::Catch2WithMain OpenMP::OpenMP_CXX)
 catch_discover_tests(mdplab_tests TEST_PREFIX "unit: ")
 
@@ -32,13 +32,15 @@ target_link_libraries(mdplab_cli_tests PRIVATE mdplab_options nlohmann_json::nlo
 add_dependencies(mdplab_cli_tests mdplab_app)
 catch_discover_tests(mdplab_cli_tests TEST_PREFIX "cli: ")
 
-# App-level pieces (rendering, plots, reports) tested without running the binary.
-file(GLOB MDPLAB_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
-add_executable(mdplab_app_tests ${MDPLAB_APP_TEST_SOURCES})
-target_include_directories(mdplab_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(mdplab_app_tests PRIVATE
+# The studies and teaching layer (experiments, studies, renderers, reports, walkthroughs, the
+# tour), linked against mdplab::lab alone: everything the CLI prints is reachable without it.
+file(GLOB MDPLAB_LAB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lab/*.cpp)
+add_executable(mdplab_lab_tests ${MDPLAB_LAB_TEST_SOURCES})
+target_include_directories(mdplab_lab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mdplab_lab_tests PRIVATE
+  MDPLAB_SHARED_DATA_DIR="${MDPLAB_SHARED_DATA_DIR}"
   MDPLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  MDPLAB_SHARED_DATA_DIR="${MDPLAB_SHARED_DATA_DIR}")
-target_link_libraries(mdplab_app_tests PRIVATE mdplab_cli mdplab_options Catch2::Catch2WithMain)
-catch_discover_tests(mdplab_app_tests TEST_PREFIX "app: ")
+  MDPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(mdplab_lab_tests PRIVATE mdplab::lab mdplab_options Catch2::Catch2WithMain)
+catch_discover_tests(mdplab_lab_tests TEST_PREFIX "lab: ")
 add_subdirectory(layers)

@@ -8,3 +8,5 @@ add_library(mdplab::lab ALIAS mdplab_lab)
 target_include_directories(mdplab_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mdplab_lab PUBLIC mdplab mdplab_problems nlohmann_json::nlohmann_json
                                  PRIVATE mdplab_options fmt::fmt OpenMP::OpenMP_CXX)
+# The HTML reports name the version that made them.
+target_compile_definitions(mdplab_lab PRIVATE MDPLAB_VERSION="${PROJECT_VERSION}")

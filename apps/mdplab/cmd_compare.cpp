@@ -9,9 +9,9 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "compare_report.hpp"
-#include "html_report.hpp"
 #include "learner_options.hpp"
+#include "mdp/lab/compare_report.hpp"
+#include "mdp/lab/html_report.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdplab {
@@ -95,7 +95,7 @@ void run_compare(CompareArgs& a) {
 
   LoadedModel lm = load_model(a.model);
   if (a.format == Format::text) print_notes(lm);
-  std::optional<mdp::Mdp> regammaed = regamma(lm.mdp, lo);
+  std::optional<mdp::Mdp> regammaed = regamma(lm.mdp, given_gamma(lo));
   StudySetup setup{
       .source = lm.source,
       .m = std::make_shared<const mdp::Mdp>(regammaed ? std::move(*regammaed) : std::move(lm.mdp)),
@@ -109,7 +109,7 @@ void run_compare(CompareArgs& a) {
       .policy = lo.policy,
       .notes = lm.notes,
       .command = ""};
-  setup.training = resolve_training(lm.source, *setup.m, lo, infos);
+  setup.training = resolve_training(lm.source, *setup.m, training_request(lo), infos);
   for (auto c : a.checkpoints)
     if (c > setup.training.budget)
       throw mdp::InvalidArgument(

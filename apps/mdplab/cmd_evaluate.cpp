@@ -8,9 +8,9 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "mdp/lab/policy_file.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
-#include "mdp/lab/policy_file.hpp"
 
 namespace mdplab {
 

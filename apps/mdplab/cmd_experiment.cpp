@@ -12,8 +12,8 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mdp/lab/classic/registry.hpp"
-#include "mdp/model/error.hpp"
 #include "mdp/lab/svg_plot.hpp"
+#include "mdp/model/error.hpp"
 
 namespace mdplab {
 

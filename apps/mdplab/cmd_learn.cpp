@@ -10,11 +10,11 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "learn_report.hpp"
 #include "learner_options.hpp"
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/learn_report.hpp"
 #include "mdp/learn/learner.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/model/policy.hpp"
@@ -38,9 +38,9 @@ void run_learn(LearnArgs& a) {
   check_used(info, lo.params, lo.given());
   LoadedModel lm = load_model(a.model);
   if (a.format == Format::text) print_notes(lm);
-  const std::optional<mdp::Mdp> regammaed = regamma(lm.mdp, lo);
+  const std::optional<mdp::Mdp> regammaed = regamma(lm.mdp, given_gamma(lo));
   const mdp::Mdp& m = regammaed ? *regammaed : lm.mdp;
-  const Training training = resolve_training(lm.source, m, lo, {&info});
+  const Training training = resolve_training(lm.source, m, training_request(lo), {&info});
   const bool step_mode = training.step_mode;
   const std::int64_t budget = training.budget;
   const std::int64_t limit = training.limit;

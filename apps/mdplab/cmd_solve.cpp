@@ -9,11 +9,11 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "mdp/lab/render.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/finite_horizon.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/lab/render.hpp"
 
 namespace mdplab {
 

@@ -11,7 +11,7 @@
 #include <limits>
 
 #include "mdp/lab/format.hpp"
-#include "mdp/lab/pendulum_json.hpp"
+#include "mdp/lab/pendulum_report.hpp"
 #include "mdp/solve/solver.hpp"
 
 namespace mdp::lab {
@@ -259,7 +259,7 @@ std::string tour_pendulum_text(const TourPendulum& p, std::size_t index, const S
   const std::string title = kTitle, source = kSource;
   const std::string head = fmt::format("{} · {}", index + 1, title);
   std::string o = "\n" + style.heading(head) + "  " + style.dim("(" + source + ")") + "\n";
-  o += style.dim(style.rule(text_width(head) + 4 + text_width(source), false)) + "\n";
+  o += style.dim(style.rule(display_width(head) + 4 + display_width(source), false)) + "\n";
   o += wrap(about_text(t));
   const auto f = flown(p);
   if (f.empty()) {

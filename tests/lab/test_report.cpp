@@ -9,11 +9,11 @@
 #include <sstream>
 #include <string>
 
-#include "compare_report.hpp"
-#include "html_report.hpp"
+#include "mdp/lab/compare_report.hpp"
+#include "mdp/lab/html_report.hpp"
 #include "mdp/problems/registry.hpp"
 
-using namespace mdplab;
+using namespace mdp::lab;
 
 namespace {
 

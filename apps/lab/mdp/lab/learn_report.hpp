@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/model_source.hpp"
 #include "mdp/learn/learner.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 /// Everything a report is made of (pointers to the command's own objects).
 struct LearnReport {
@@ -44,4 +45,4 @@ nlohmann::json learn_json(const LearnReport& report);
 /// The text summary of `mdplab learn`, printed to standard output.
 void print_learn_text(const LearnReport& report);
 
-}  // namespace mdplab
+}  // namespace mdp::lab

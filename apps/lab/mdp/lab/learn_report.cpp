@@ -1,6 +1,6 @@
 // The JSON document and the text summary of `mdplab learn`.
 
-#include "learn_report.hpp"
+#include "mdp/lab/learn_report.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 
 #include "mdp/lab/render.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
@@ -294,4 +294,4 @@ void print_learn_text(const LearnReport& c) {
   }
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -3,7 +3,7 @@
 
 #include "mdp/lab/svg_plot.hpp"
 
-using namespace mdplab::plot;
+using namespace mdp::lab::plot;
 
 TEST_CASE("nice ticks are 1-2-5 steps covering the range", "[apps][plot]") {
   CHECK(nice_ticks(0.0, 10.0, 5) == std::vector<double>{0, 2, 4, 6, 8, 10});

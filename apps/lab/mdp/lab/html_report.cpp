@@ -1,17 +1,18 @@
 // The self-contained HTML report of a comparison.
 
-#include "html_report.hpp"
+#include "mdp/lab/html_report.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "cli.hpp"
 #include "mdp/experiment/metrics.hpp"
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/model_source.hpp"
 #include "mdp/lab/svg_plot.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
@@ -349,4 +350,4 @@ std::string html_report(const Study& st) {
   return o;
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -1,6 +1,6 @@
 // Setting up a comparison of learners, and its text tables, JSON, CSV and SVG curves.
 
-#include "compare_report.hpp"
+#include "mdp/lab/compare_report.hpp"
 
 #include <fmt/format.h>
 
@@ -9,14 +9,15 @@
 #include <limits>
 #include <memory>
 
-#include "cli.hpp"
-#include "learn_report.hpp"
 #include "mdp/env/mdp_environment.hpp"
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/learn_report.hpp"
+#include "mdp/lab/model_source.hpp"
+#include "mdp/lab/svg_plot.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "mdp/lab/svg_plot.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
@@ -694,4 +695,4 @@ std::string study_chart(const Study& st, Metric metric, bool standalone, int wid
   return plot::line_chart(chart, series, standalone);
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -4,10 +4,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "mdp/problems/registry.hpp"
 #include "mdp/lab/render.hpp"
+#include "mdp/problems/registry.hpp"
 
-using namespace mdplab;
+using namespace mdp::lab;
 
 namespace {
 

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "learner_options.hpp"
 #include "mdp/experiment/comparison.hpp"
 #include "mdp/experiment/reference.hpp"
+#include "mdp/lab/learner_setup.hpp"
 #include "mdp/model/mdp.hpp"
 #include "mdp/problems/registry.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 /// One learner as the user named it: `NAME[:key=value,...]`.
 struct LearnerSpec {
@@ -118,4 +118,4 @@ std::string study_chart(const Study& study, Metric metric, bool standalone = tru
 /// The unit of the checkpoints ("episodes" or "steps").
 std::string checkpoint_unit(const Study& study);
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -6,11 +6,11 @@
 
 #include <string>
 
-#include "compare_report.hpp"
+#include "mdp/lab/compare_report.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 /// The HTML page of a study.
 std::string html_report(const Study& study);
 
-}  // namespace mdplab
+}  // namespace mdp::lab

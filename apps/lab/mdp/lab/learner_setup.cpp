@@ -1,0 +1,248 @@
+#include "mdp/lab/learner_setup.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "mdp/lab/format.hpp"
+#include "mdp/model/error.hpp"
+
+namespace mdp::lab {
+
+const std::vector<std::string>& learner_param_keys() {
+  static const std::vector<std::string> keys{
+      "alpha", "epsilon",  "exploration", "temperature", "lambda",
+      "n",     "planning", "trace",       "dyna-model",  "initial-value"};
+  return keys;
+}
+
+namespace {
+
+double parse_real(const std::string& key, const std::string& text) {
+  std::size_t pos = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != text.size())
+    throw mdp::InvalidArgument(key + ": expected a number, got '" + text + "'");
+  return v;
+}
+
+int parse_int(const std::string& key, const std::string& text) {
+  const double v = parse_real(key, text);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    throw mdp::InvalidArgument(key + ": expected an integer, got '" + text + "'");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+void set_learner_param(LearnerParams& p, const std::string& key, const std::string& value) {
+  auto choice = [&](std::initializer_list<const char*> allowed) {
+    for (const char* a : allowed)
+      if (value == a) return value;
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    throw mdp::InvalidArgument(key + " must be one of " + list + ", got '" + value + "'");
+  };
+  if (key == "alpha")
+    p.alpha = value;
+  else if (key == "epsilon")
+    p.epsilon = value;
+  else if (key == "exploration")
+    p.exploration = choice({"epsilon-greedy", "softmax"});
+  else if (key == "temperature")
+    p.temperature = value;
+  else if (key == "lambda")
+    p.lambda = parse_real(key, value);
+  else if (key == "n")
+    p.n = parse_int(key, value);
+  else if (key == "planning")
+    p.planning = parse_int(key, value);
+  else if (key == "trace")
+    p.trace = choice({"accumulating", "replacing"});
+  else if (key == "dyna-model")
+    p.dyna_model = choice({"last", "sample"});
+  else if (key == "initial-value")
+    p.initial_value = parse_real(key, value);
+  else {
+    std::string list;
+    for (const auto& k : learner_param_keys()) list += (list.empty() ? "" : ", ") + k;
+    throw mdp::InvalidArgument("unknown learner parameter '" + key + "' (known: " + list + ")");
+  }
+}
+
+const std::vector<std::string>& learner_flags() {
+  static const std::vector<std::string> flags{
+      "--alpha",    "--epsilon",    "--exploration", "--temperature",   "--lambda", "--n",
+      "--planning", "--dyna-model", "--trace",       "--initial-value", "--policy"};
+  return flags;
+}
+
+std::optional<std::string> unused_reason(const mdp::AlgorithmInfo& info, const std::string& flag) {
+  const bool prediction = info.kind == mdp::LearnerKind::prediction;
+  if (flag == "--alpha" && !info.uses_alpha)
+    return "it averages returns (α = 1/N)" +
+           std::string(info.name == "mc-first-visit" || info.name == "mc-every-visit"
+                           ? "; mc-constant-alpha takes a step size"
+                           : "");
+  if ((flag == "--epsilon" || flag == "--exploration" || flag == "--temperature") &&
+      !info.uses_exploration)
+    return std::string(prediction ? "a prediction method follows the given --policy"
+                                  : "it explores by exploring starts and then acts greedily");
+  if (flag == "--lambda" && !info.uses_lambda)
+    return std::string(
+        "only offline-lambda-return, td-lambda, true-online-td-lambda, sarsa-lambda and q-lambda "
+        "do");
+  if (flag == "--n" && !info.uses_n) return std::string("only td-n and sarsa-n do");
+  if (flag == "--planning" && !info.uses_planning) return std::string("only dyna-q plans");
+  if (flag == "--dyna-model" && !info.uses_planning) return std::string("only dyna-q has a model");
+  if (flag == "--trace" && !info.uses_trace)
+    return std::string("only td-lambda, sarsa-lambda and q-lambda have a choice of traces");
+  if (flag == "--policy" && !prediction)
+    return std::string("a control method learns its own policy");
+  return std::nullopt;
+}
+
+void check_used(const mdp::AlgorithmInfo& info, const LearnerParams& p, const GivenFlags& given) {
+  for (const std::string& flag : learner_flags())
+    if (given.count(flag))
+      if (auto why = unused_reason(info, flag))
+        throw mdp::InvalidArgument(info.name + " does not use " + flag + ": " + *why);
+  if (given.count("--temperature") && p.exploration != "softmax")
+    throw mdp::InvalidArgument(
+        "--temperature is the softmax temperature: add --exploration softmax");
+  if (given.count("--epsilon") && p.exploration == "softmax")
+    throw mdp::InvalidArgument("--epsilon is for ε-greedy exploration, not softmax");
+}
+
+std::optional<mdp::Mdp> regamma(const mdp::Mdp& m, std::optional<double> gamma) {
+  if (!gamma) return std::nullopt;
+  if (!(*gamma > 0.0 && *gamma <= 1.0))
+    throw mdp::InvalidArgument("--gamma must be in (0, 1], got " + num(*gamma));
+  mdp::MdpData d = m.data();
+  d.discount = *gamma;
+  return mdp::Mdp(std::move(d));
+}
+
+Training resolve_training(const std::string& source, const mdp::Mdp& m, const TrainingRequest& o,
+                          const std::vector<const mdp::AlgorithmInfo*>& infos) {
+  Training t;
+  t.continuing = m.num_terminal_states() == 0;
+  const bool episodes_given = o.episodes.has_value(), steps_given = o.steps.has_value();
+  const bool limit_given = o.max_episode_steps.has_value();
+  t.step_mode = steps_given || (t.continuing && !episodes_given);
+  for (const mdp::AlgorithmInfo* info : infos) {
+    if (t.continuing && info->episodic_only)
+      throw mdp::InvalidArgument("'" + source +
+                                 "' is a continuing task (no terminal state): " + info->name +
+                                 " needs episodes that end; use a TD method with --steps");
+    if (t.step_mode && info->episodic_only)
+      throw mdp::InvalidArgument(info->name +
+                                 " learns from complete episodes, so --steps makes no "
+                                 "sense for it: give --episodes N");
+  }
+  if (t.continuing && episodes_given && !limit_given)
+    throw mdp::InvalidArgument("'" + source +
+                               "' is a continuing task (no terminal state): give --steps N, or "
+                               "cut it into episodes with --max-episode-steps");
+  t.budget = t.step_mode ? (steps_given ? *o.steps : kDefaultSteps)
+                         : (episodes_given ? *o.episodes : kDefaultEpisodes);
+  t.limit = limit_given ? *o.max_episode_steps
+                        : (t.continuing ? kDefaultContinuingLimit : kDefaultEpisodicLimit);
+  t.limit_default = !limit_given;
+  return t;
+}
+
+mdp::LearnerConfig make_config(const mdp::AlgorithmInfo& info, const mdp::Mdp& m,
+                               const LearnerParams& p, bool steps_clock) {
+  mdp::LearnerConfig config;
+  config.algorithm = info.name;
+  config.alpha = mdp::StepSize::parse(p.alpha);
+  const auto clock = steps_clock ? mdp::ScheduleClock::steps : mdp::ScheduleClock::episodes;
+  config.exploration =
+      p.exploration == "softmax"
+          ? mdp::Exploration::softmax(mdp::Schedule::parse(p.temperature), clock)
+          : mdp::Exploration::epsilon_greedy(mdp::Schedule::parse(p.epsilon), clock);
+  config.lambda = p.lambda;
+  config.n = p.n;
+  config.planning_steps = p.planning;
+  config.dyna_model = p.dyna_model == "sample" ? mdp::DynaModel::sample : mdp::DynaModel::last;
+  config.trace = p.trace == "replacing" ? mdp::TraceKind::replacing : mdp::TraceKind::accumulating;
+  config.initial_value = m.sense() == mdp::Sense::cost ? -p.initial_value : p.initial_value;
+  return config;
+}
+
+EvaluatedPolicy resolve_policy(const mdp::Mdp& m, const std::string& spec,
+                               const std::function<const mdp::ExactReference&()>& control_ref) {
+  if (spec == "uniform") return {mdp::uniform_policy(m), "uniform (equiprobable random)"};
+  if (spec == "optimal") {
+    mdp::Policy p(static_cast<std::size_t>(m.num_states()), mdp::kNoRow);
+    const auto& ref = control_ref();
+    for (mdp::StateIndex s = 0; s < m.num_states(); ++s)
+      if (!m.is_terminal(s)) p[s] = ref.optimal_rows[s].front();
+    return {mdp::to_stochastic(m, p),
+            "optimal (from the exact solution; first optimal action where there are ties)"};
+  }
+  if (spec == "first")
+    return {mdp::to_stochastic(m, mdp::first_action_policy(m)), "first action of every state"};
+  return {mdp::to_stochastic(m, read_policy_file(m, spec)), "from " + spec};
+}
+
+mdp::Policy read_policy_file(const mdp::Mdp& m, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw mdp::ParseError(path, 0, "cannot open the policy file");
+  mdp::Policy p(static_cast<std::size_t>(m.num_states()), mdp::kNoRow);
+  std::string line;
+  std::size_t lineno = 0;
+  mdp::StateIndex s = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const auto b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    const auto e = line.find_last_not_of(" \t\r");
+    const std::string name = line.substr(b, e - b + 1);
+    if (s >= m.num_states())
+      throw mdp::ParseError(
+          path, lineno,
+          "more lines than the model's " + std::to_string(m.num_states()) + " states");
+    if (m.is_terminal(s)) {
+      if (name != "-")
+        throw mdp::ParseError(path, lineno,
+                              "state '" + m.state_name(s) + "' is terminal: write '-'");
+    } else {
+      const auto action = m.find_action(name);
+      const auto row = action ? m.find_row(s, *action) : std::nullopt;
+      if (!row)
+        throw mdp::ParseError(path, lineno,
+                              "state '" + m.state_name(s) + "' has no action '" + name + "'");
+      p[s] = *row;
+    }
+    ++s;
+  }
+  if (s != m.num_states())
+    throw mdp::ParseError(path, lineno,
+                          "the file gives " + std::to_string(s) + " actions for " +
+                              std::to_string(m.num_states()) + " states");
+  return p;
+}
+
+// Rewards are at most r_max, so a return is at most r_max/(1 − γ) (r_max ≥ 0, γ < 1), r_max ×
+// the step limit (r_max ≥ 0, γ = 1), or r_max itself when every reward is negative (at least
+// one step is taken).
+bool is_optimistic(const mdp::Mdp& m, double gamma, std::int64_t limit, double v0) {
+  double r_max = -std::numeric_limits<double>::infinity();
+  for (double r : m.rewards()) r_max = std::max(r_max, r);
+  if (r_max < 0) return v0 > r_max;
+  const double bound =
+      gamma < 1.0 ? r_max / (1.0 - gamma) : r_max * static_cast<double>(limit > 0 ? limit : 1);
+  return v0 > bound;
+}
+
+}  // namespace mdp::lab
