@@ -183,6 +183,16 @@ void Progress::clear() {
   }
 }
 
+RenderStyle detect_render_style() {
+  RenderStyle st;
+  st.utf8 = locale_is_utf8();
+  const char* term = std::getenv("TERM");
+  const char* no_color = std::getenv("NO_COLOR");
+  st.color = isatty(1) != 0 && term != nullptr && std::string(term) != "dumb" &&
+             std::string(term) != "" && !(no_color != nullptr && *no_color != '\0');
+  return st;
+}
+
 int& exit_code() {
   static int code = kExitOk;
   return code;

@@ -12,6 +12,7 @@
 
 #include "mdp/lab/format.hpp"
 #include "mdp/lab/model_source.hpp"
+#include "mdp/lab/render.hpp"
 #include "mdp/model/mdp.hpp"
 
 namespace mdplab {
@@ -87,6 +88,10 @@ class Progress {
   bool shown_ = false;
   double last_ = -1.0;
 };
+
+/// The style for standard output: UTF-8 when the locale is; colour when stdout is a terminal,
+/// TERM is set and not "dumb", and NO_COLOR is not set (https://no-color.org).
+RenderStyle detect_render_style();
 
 /// The exit code the current command asks for (set by commands, returned by main).
 int& exit_code();

@@ -116,7 +116,7 @@ void run_learn(LearnArgs& a) {
   if (a.format == Format::json)
     std::cout << learn_json(report).dump(2) << '\n';
   else
-    print_learn_text(report);
+    std::cout << learn_text(report, detect_render_style());
   if (result.partial) exit_code() = kExitInterrupted;
 }
 

@@ -447,7 +447,8 @@ void run_solve(const SolveArgs& a) {
     std::cout << solution_json(lm, sol, a.trace, tol).dump(2) << '\n';
   else
     print_solution(lm, sol, a.trace, tol);
-  if (a.render && a.format == Format::text) render_solution(std::cout, lm, sol);
+  if (a.render && a.format == Format::text)
+    render_solution(std::cout, lm, sol, detect_render_style());
   if (sol.partial) exit_code() = kExitInterrupted;
 }
 

@@ -1,13 +1,16 @@
 // Holds every #include of the layers (lib/, problems/, apps/) to the allowed edges of one table
-// (allowed_edges.txt): a file may include its own layer and the layers listed for it, and a
-// third-party header listed as external only from the layers named for it. Any other edge is
-// reported as `path:line: LAYER may not include TARGET (<include>)`, and the exit status is 1.
+// (allowed_edges.txt): a file may include its own layer and the layers listed for it, a
+// third-party header listed as external only from the layers named for it, and a token listed
+// as forbidden (std::cout, std::exit, ...) appears in no code line of the layers named for it. Any
+// other edge is reported as `path:line: LAYER may not include TARGET (<include>)`, and the exit
+// status is 1.
 //
 //   check_layers SOURCE_DIR TABLE
 //
 // Exit status: 0 all edges allowed, 1 a forbidden or unresolvable include, 2 bad usage or table.
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,9 +37,15 @@ struct External {
   std::set<std::string> layers;
 };
 
+struct Forbidden {
+  std::string token;
+  std::set<std::string> layers;
+};
+
 struct Table {
   std::vector<Layer> layers;
   std::vector<External> externals;
+  std::vector<Forbidden> forbidden;
   std::vector<std::string> roots;
 };
 
@@ -62,6 +71,9 @@ Table read_table(const fs::path& path) {
     if (w[0] == "root") {
       if (w.size() != 2) usage_error(where + "expected `root FOLDER`");
       t.roots.push_back(w[1]);
+    } else if (w[0] == "forbid") {
+      if (w.size() < 3) usage_error(where + "expected `forbid TOKEN LAYER...`");
+      t.forbidden.push_back({w[1], std::set<std::string>(w.begin() + 2, w.end())});
     } else if (w[0] == "external") {
       if (w.size() < 3) usage_error(where + "expected `external PREFIX LAYER...`");
       t.externals.push_back({w[1], std::set<std::string>(w.begin() + 2, w.end())});
@@ -81,6 +93,9 @@ Table read_table(const fs::path& path) {
   for (const auto& e : t.externals)
     for (const auto& u : e.layers)
       if (!names.count(u)) usage_error(path.string() + ": external " + e.prefix + ": unknown " + u);
+  for (const auto& f : t.forbidden)
+    for (const auto& u : f.layers)
+      if (!names.count(u)) usage_error(path.string() + ": forbid " + f.token + ": unknown " + u);
   return t;
 }
 
@@ -92,6 +107,17 @@ const Layer* layer_of(const Table& t, const std::string& rel) {
         (!best || l.folder.size() > best->folder.size()))
       best = &l;
   return best;
+}
+
+// Whether `token` occurs in `line` as a whole word at its start (so `printf(` is not found in
+// `snprintf(`).
+bool uses_token(const std::string& line, const std::string& token) {
+  for (auto at = line.find(token); at != std::string::npos; at = line.find(token, at + 1)) {
+    const bool word_before =
+        at > 0 && (std::isalnum(static_cast<unsigned char>(line[at - 1])) || line[at - 1] == '_');
+    if (!word_before) return true;
+  }
+  return false;
 }
 
 std::string project_path(const fs::path& p, const fs::path& root) {
@@ -130,6 +156,15 @@ int main(int argc, char** argv) {
     int lineno = 0;
     while (std::getline(in, line)) {
       ++lineno;
+      const auto code_start = line.find_first_not_of(" \t");
+      const bool comment =
+          code_start != std::string::npos && line.compare(code_start, 2, "//") == 0;
+      for (const auto& f : table.forbidden)
+        if (!comment && f.layers.count(from->name) && uses_token(line, f.token)) {
+          std::cout << rel << ":" << lineno << ": " << from->name << " may not use " << f.token
+                    << " (only the front ends print, exit or look at the terminal)\n";
+          ++violations;
+        }
       std::smatch m;
       if (!std::regex_search(line, m, include_re)) continue;
       const bool quoted = m[1] == "\"";
@@ -167,7 +202,7 @@ int main(int argc, char** argv) {
         }
     }
   }
-  std::cout << (violations ? "FAILED: " : "ok: ") << violations << " forbidden includes; " << edges
+  std::cout << (violations ? "FAILED: " : "ok: ") << violations << " violations; " << edges
             << " project includes in " << files << " files checked against " << table.layers.size()
             << " layers\n";
   return violations ? 1 : 0;

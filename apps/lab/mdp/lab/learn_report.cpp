@@ -2,11 +2,12 @@
 
 #include "mdp/lab/learn_report.hpp"
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 
 #include "mdp/lab/render.hpp"
 
@@ -163,32 +164,32 @@ nlohmann::json learn_json(const LearnReport& c) {
   return j;
 }
 
-void print_learn_text(const LearnReport& c) {
+std::string learn_text(const LearnReport& c, const RenderStyle& style) {
+  std::ostringstream out;
   const mdp::Mdp& m = *c.m;
   const auto& r = *c.result;
   const bool control = c.info->kind == mdp::LearnerKind::control;
   const double gamma = c.config->gamma ? *c.config->gamma : m.discount();
-  std::cout << fmt::format("model      {}: {} states, {} actions, {} rows, discount {}{}\n",
-                           c.lm->source, m.num_states(), m.num_actions(), m.num_rows(),
-                           num(gamma, 10),
-                           m.num_terminal_states() == 0 ? ", continuing (no terminal state)" : "");
-  std::cout << fmt::format("algorithm  {}: {}, Sutton & Barto (2nd ed.) {}\n", c.info->name,
-                           c.info->title, c.info->section);
+  out << fmt::format("model      {}: {} states, {} actions, {} rows, discount {}{}\n", c.lm->source,
+                     m.num_states(), m.num_actions(), m.num_rows(), num(gamma, 10),
+                     m.num_terminal_states() == 0 ? ", continuing (no terminal state)" : "");
+  out << fmt::format("algorithm  {}: {}, Sutton & Barto (2nd ed.) {}\n", c.info->name,
+                     c.info->title, c.info->section);
   const std::string params = learner_parameters_text(*c.config, *c.info, c.optimistic);
-  if (!params.empty()) std::cout << fmt::format("parameters {}\n", params);
-  if (!control) std::cout << fmt::format("policy     {} (evaluated)\n", c.policy_name);
+  if (!params.empty()) out << fmt::format("parameters {}\n", params);
+  if (!control) out << fmt::format("policy     {} (evaluated)\n", c.policy_name);
   const std::string budget =
       c.step_mode ? fmt::format("{} steps ({} episodes of at most {} steps)", c.budget,
                                 r.common_episodes(), c.env->max_episode_steps())
                   : fmt::format("{} episodes", r.common_episodes());
-  std::cout << fmt::format("runs       {} × {}, seed {}, {} thread{}, {:.3g} s{}\n",
-                           r.started_runs(), budget, c.seed, r.threads, r.threads == 1 ? "" : "s",
-                           r.seconds, r.partial ? "  — PARTIAL: interrupted" : "");
+  out << fmt::format("runs       {} × {}, seed {}, {} thread{}, {:.3g} s{}\n", r.started_runs(),
+                     budget, c.seed, r.threads, r.threads == 1 ? "" : "s", r.seconds,
+                     r.partial ? "  — PARTIAL: interrupted" : "");
   if (c.ref)
-    std::cout << fmt::format("exact      {}, error bound {}\n", c.ref->method,
-                             num(c.ref->error_bound, 3));
-  for (const auto& n : c.notes) std::cout << "note       " << n << '\n';
-  std::cout << '\n';
+    out << fmt::format("exact      {}, error bound {}\n", c.ref->method,
+                       num(c.ref->error_bound, 3));
+  for (const auto& n : c.notes) out << "note       " << n << '\n';
+  out << '\n';
 
   // Learning curve in (at most) ten blocks of episodes.
   const auto ret = r.mean_episode_return();
@@ -204,35 +205,33 @@ void print_learn_text(const LearnReport& c) {
       rows.push_back(
           {fmt::format("{}-{}", lo + 1, hi), num(m.to_user_value(sr / n), 5), num(sl / n, 5)});
     }
-    std::cout << table(rows) << '\n';
+    out << table(rows) << '\n';
   }
 
   if (c.ref) {
     const auto& a = *c.summary;
     const char* what = control ? "Q against Q*" : "V against V^π";
-    std::cout << fmt::format("error of {} (non-terminal states, mean over runs ± 95% CI):\n", what);
-    std::cout << fmt::format("  RMS {} ± {}   max {} ± {}\n", num(a.rms_error.mean, 4),
-                             num(a.rms_error.ci95, 2), num(a.max_error.mean, 4),
-                             num(a.max_error.ci95, 2));
+    out << fmt::format("error of {} (non-terminal states, mean over runs ± 95% CI):\n", what);
+    out << fmt::format("  RMS {} ± {}   max {} ± {}\n", num(a.rms_error.mean, 4),
+                       num(a.rms_error.ci95, 2), num(a.max_error.mean, 4),
+                       num(a.max_error.ci95, 2));
     if (control) {
-      std::cout << fmt::format(
+      out << fmt::format(
           "greedy policy: optimal in every state in {} of {} runs; {}% of states optimal on "
           "average\n",
           a.optimal_runs, a.runs, num(100.0 * a.optimal_action_fraction.mean, 3));
       if (a.greedy_value_gap.n > 0)
-        std::cout << fmt::format("  V*(start) − V^greedy(start) = {} ± {}{}\n",
-                                 num(a.greedy_value_gap.mean, 4), num(a.greedy_value_gap.ci95, 2),
-                                 a.improper_runs
-                                     ? fmt::format(" (over the {} runs whose greedy policy "
-                                                   "terminates)",
-                                                   a.greedy_value_gap.n)
-                                     : "");
+        out << fmt::format("  V*(start) − V^greedy(start) = {} ± {}{}\n",
+                           num(a.greedy_value_gap.mean, 4), num(a.greedy_value_gap.ci95, 2),
+                           a.improper_runs ? fmt::format(" (over the {} runs whose greedy policy "
+                                                         "terminates)",
+                                                         a.greedy_value_gap.n)
+                                           : "");
       if (a.improper_runs)
-        std::cout << fmt::format(
-            "  in {} run{} the greedy policy never terminates from the start\n", a.improper_runs,
-            a.improper_runs == 1 ? "" : "s");
+        out << fmt::format("  in {} run{} the greedy policy never terminates from the start\n",
+                           a.improper_runs, a.improper_runs == 1 ? "" : "s");
     }
-    std::cout << '\n';
+    out << '\n';
   }
 
   // Per-state table.
@@ -263,16 +262,14 @@ void print_learn_text(const LearnReport& c) {
     }
     rows.push_back(row);
   }
-  std::cout << table(rows);
+  out << table(rows);
   if (m.num_states() > 40)
-    std::cout << fmt::format("(the first 40 of {} states; --format json has them all)\n",
-                             m.num_states());
+    out << fmt::format("(the first 40 of {} states; --format json has them all)\n", m.num_states());
   if (c.render) {
     if (!c.lm->grid) {
-      std::cout << "\n(--render: '" << c.lm->source << "' has no grid layout)\n";
-      return;
+      out << "\n(--render: '" << c.lm->source << "' has no grid layout)\n";
+      return out.str();
     }
-    const RenderStyle style = detect_render_style();
     // The learned values, with the majority greedy action (control) as the policy.
     std::vector<std::vector<mdp::RowIndex>> learned(static_cast<std::size_t>(m.num_states()));
     for (mdp::StateIndex s = 0; s < m.num_states() && !majority.empty(); ++s)
@@ -282,16 +279,17 @@ void print_learn_text(const LearnReport& c) {
     const std::string title = "Policy (every optimal action)";
     if (const auto at = drawn.find(title); at != std::string::npos)
       drawn.replace(at, title.size(), "Policy (greedy, by majority over runs)");
-    std::cout << "\nlearned: mean V over runs"
-              << (control ? ", greedy action by majority over runs" : "") << "\n"
-              << drawn;
+    out << "\nlearned: mean V over runs" << (control ? ", greedy action by majority over runs" : "")
+        << "\n"
+        << drawn;
     if (c.ref)
-      std::cout << "\nexact: " << (control ? "V* and every optimal action" : "V^π") << "\n"
-                << render_grid(m, *c.lm->grid, c.ref->v,
-                               control ? c.ref->optimal_rows
-                                       : std::vector<std::vector<mdp::RowIndex>>(learned.size()),
-                               style);
+      out << "\nexact: " << (control ? "V* and every optimal action" : "V^π") << "\n"
+          << render_grid(m, *c.lm->grid, c.ref->v,
+                         control ? c.ref->optimal_rows
+                                 : std::vector<std::vector<mdp::RowIndex>>(learned.size()),
+                         style);
   }
+  return out.str();
 }
 
 }  // namespace mdp::lab

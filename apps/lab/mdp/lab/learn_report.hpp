@@ -12,6 +12,7 @@
 #include "mdp/experiment/run.hpp"
 #include "mdp/lab/format.hpp"
 #include "mdp/lab/model_source.hpp"
+#include "mdp/lab/render.hpp"
 #include "mdp/learn/learner.hpp"
 
 namespace mdp::lab {
@@ -42,7 +43,7 @@ std::string learner_parameters_text(const mdp::LearnerConfig& c, const mdp::Algo
 /// The JSON document of `mdplab learn --format json` (docs/learners.md lists the fields).
 nlohmann::json learn_json(const LearnReport& report);
 
-/// The text summary of `mdplab learn`, printed to standard output.
-void print_learn_text(const LearnReport& report);
+/// The text summary of `mdplab learn`; grids (when `report.render`) are drawn in `style`.
+std::string learn_text(const LearnReport& report, const RenderStyle& style);
 
 }  // namespace mdp::lab

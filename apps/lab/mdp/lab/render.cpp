@@ -1,7 +1,5 @@
 #include "mdp/lab/render.hpp"
 
-#include <unistd.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -77,11 +75,6 @@ bool light_colour(int index) {
   return 0.299 * r + 0.587 * g + 0.114 * b > 2.6;
 }
 
-bool env_set(const char* name) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0';
-}
-
 // How many decimals the value table shows: 3 when every |v| ≤ 1 (FrozenLake's
 // probabilities), 1 up to 100 (the book's figures print one decimal), 0 beyond.
 int decimals_for(double max_abs) {
@@ -100,15 +93,6 @@ bool locale_is_utf8() {
     return s.find("utf-8") != std::string::npos || s.find("utf8") != std::string::npos;
   }
   return false;
-}
-
-RenderStyle detect_render_style() {
-  RenderStyle st;
-  st.utf8 = locale_is_utf8();
-  const char* term = std::getenv("TERM");
-  st.color = isatty(1) != 0 && term != nullptr && std::string(term) != "dumb" &&
-             std::string(term) != "" && !env_set("NO_COLOR");
-  return st;
 }
 
 std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
@@ -282,7 +266,8 @@ std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
   return out;
 }
 
-void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Solution& sol) {
+void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Solution& sol,
+                     const RenderStyle& style) {
   if (!model.grid) {
     out << "\n(--render: this model has no grid layout; only grid problems are drawn)\n";
     return;
@@ -291,7 +276,7 @@ void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Sol
   // Every action within the tolerance of the best Q-value (S&B eq. 4.9's argmax, with ties).
   const double tol = mdp::optimal_action_tolerance(sol.value, sol.error_bound);
   const auto optimal = mdp::optimal_actions(m, sol.value, tol);
-  out << '\n' << render_grid(m, *model.grid, sol.value, optimal, detect_render_style());
+  out << '\n' << render_grid(m, *model.grid, sol.value, optimal, style);
   out << fmt::format("(an action is drawn when its Q-value is within {:.2g} of the best)\n", tol);
 }
 

@@ -24,10 +24,6 @@ struct RenderStyle {
 /// names a UTF-8 codeset ("UTF-8" or "utf8", any case). Unset everywhere means the C locale.
 bool locale_is_utf8();
 
-/// The style for standard output: UTF-8 when the locale is; colour when stdout is a terminal,
-/// TERM is set and not "dumb", and NO_COLOR is not set (https://no-color.org).
-RenderStyle detect_render_style();
-
 /// The value table and policy of a grid problem as text. `value` is in maximisation form
 /// (shown in the user's terms); `optimal` holds, for every state, its optimal rows (empty for
 /// terminal states). `policy_title` heads the arrows (a walkthrough drawing only a greedy path
@@ -44,6 +40,7 @@ std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& grid
 /// a rounding allowance. With V within ε of V*, each Q computed from V is within γε of Q*, so
 /// two truly tied actions differ by at most 2γε and are both drawn; an action drawn loses at
 /// most 4ε against the best.
-void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Solution& solution);
+void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Solution& solution,
+                     const RenderStyle& style);
 
 }  // namespace mdp::lab
