@@ -46,7 +46,7 @@ add_subdirectory(docs)
 
 include(MdplabUnity)
 foreach(target mdplab mdplab_problems mdplab_lab mdplab_cli mdplab_tests mdplab_cli_tests
-               mdplab_app_tests mdplab_bench)
+               mdplab_lab_tests mdplab_bench)
   if(TARGET ${target})
     mdplab_unity_skips(${target})
   endif()

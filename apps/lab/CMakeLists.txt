@@ -10,3 +10,5 @@ target_include_directories(mdplab_lab PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 target_link_libraries(mdplab_lab PUBLIC mdplab mdplab_problems nlohmann_json::nlohmann_json
                                  PRIVATE $<BUILD_INTERFACE:mdplab_options> fmt::fmt
                                          OpenMP::OpenMP_CXX)
+# The HTML reports name the version that made them.
+target_compile_definitions(mdplab_lab PRIVATE MDPLAB_VERSION="${PROJECT_VERSION}")

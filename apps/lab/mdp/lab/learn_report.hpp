@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/model_source.hpp"
+#include "mdp/lab/render.hpp"
 #include "mdp/learn/learner.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 /// Everything a report is made of (pointers to the command's own objects).
 struct LearnReport {
@@ -41,7 +43,7 @@ std::string learner_parameters_text(const mdp::LearnerConfig& c, const mdp::Algo
 /// The JSON document of `mdplab learn --format json` (docs/learners.md lists the fields).
 nlohmann::json learn_json(const LearnReport& report);
 
-/// The text summary of `mdplab learn`, printed to standard output.
-void print_learn_text(const LearnReport& report);
+/// The text summary of `mdplab learn`; grids (when `report.render`) are drawn in `style`.
+std::string learn_text(const LearnReport& report, const RenderStyle& style);
 
-}  // namespace mdplab
+}  // namespace mdp::lab
