@@ -19,6 +19,8 @@ set(MDPLAB_UNITY_SKIP
     cmd_pendulum.cpp compare_report.cpp learn_report.cpp lab/render.cpp classic/cartpole.cpp
     classic/cliff.cpp classic/dyna_maze.cpp classic/max_bias.cpp classic/n_step.cpp
     classic/td_lambda.cpp classic/td_vs_mc.cpp
+    # the tour: thousands(), pct()
+    tour_pendulum.cpp
     # tests/cli: slurp(), without_timing()
     test_experiment_cli.cpp test_reliability_cli.cpp)
 
