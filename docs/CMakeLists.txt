@@ -15,7 +15,7 @@ if(DOXYGEN_FOUND)
   set(DOXYGEN_EXCLUDE_PATTERNS */detail/*)
   set(DOXYGEN_USE_MDFILE_AS_MAINPAGE ${PROJECT_SOURCE_DIR}/docs/index.md)
   set(DOXYGEN_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  doxygen_add_docs(docs ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/problems
+  doxygen_add_docs(docs ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/problems ${PROJECT_SOURCE_DIR}/apps/lab
                    ${PROJECT_SOURCE_DIR}/docs COMMENT "Doxygen HTML in ${CMAKE_CURRENT_BINARY_DIR}/html")
 else()
   message(STATUS "Doxygen not found: the docs target is not available")

@@ -61,6 +61,7 @@ struct Study {
   std::string policy_name;                ///< prediction: the policy in words
   std::vector<std::string> descriptions;  ///< per learner: its parameters in words
   mdp::Comparison result;                 ///< the measurements
+  /// Whether the learners are control methods (measured against Q*), not prediction.
   bool control() const { return ref.kind == mdp::LearnerKind::control; }
 };
 
@@ -87,7 +88,9 @@ std::vector<Metric> study_metrics(const Study& study);
 /// One learner at one checkpoint as a table shows it: the mean, the CI half-width (empty with
 /// a single run) and a note ("(8/10 end)": runs whose greedy policy terminates).
 struct MetricCell {
-  std::string mean, ci, note;
+  std::string mean;  ///< the mean over runs
+  std::string ci;    ///< the 95% CI half-width (empty with one run)
+  std::string note;  ///< a remark on the runs, or empty
 };
 
 /// The cell of learner `learner` at checkpoint index `row`.

@@ -20,10 +20,10 @@
 namespace mdp::lab {
 
 /// Default training budgets and episode limits (episodic / continuing tasks).
-inline constexpr std::int64_t kDefaultEpisodes = 500;
-inline constexpr std::int64_t kDefaultSteps = 100'000;
-inline constexpr std::int64_t kDefaultEpisodicLimit = 10'000;
-inline constexpr std::int64_t kDefaultContinuingLimit = 1'000;
+inline constexpr std::int64_t kDefaultEpisodes = 500;           ///< episodes per run
+inline constexpr std::int64_t kDefaultSteps = 100'000;          ///< steps per run
+inline constexpr std::int64_t kDefaultEpisodicLimit = 10'000;   ///< episode cut, episodic
+inline constexpr std::int64_t kDefaultContinuingLimit = 1'000;  ///< episode cut, continuing
 
 /// A learner's hyper-parameters as the command line gives them.
 struct LearnerParams {

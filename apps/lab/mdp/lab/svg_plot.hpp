@@ -12,25 +12,26 @@ namespace mdp::lab::plot {
 
 /// One line of a chart, with an optional band (lo, hi) drawn behind it (e.g. a 95% CI).
 struct Series {
-  std::string name;            ///< legend text
-  std::vector<double> x;       ///< abscissae (increasing)
-  std::vector<double> y;       ///< ordinates (NaN points are skipped)
-  std::vector<double> lo, hi;  ///< band, empty or the same size as y
+  std::string name;        ///< legend text
+  std::vector<double> x;   ///< abscissae (increasing)
+  std::vector<double> y;   ///< ordinates (NaN points are skipped)
+  std::vector<double> lo;  ///< lower edge of the band: empty or the same size as y
+  std::vector<double> hi;  ///< upper edge of the band: empty or the same size as y
 };
 
 /// Axis and chart settings.
 struct Chart {
-  std::string title;
-  std::string x_label;
-  std::string y_label;
-  bool log_x = false;  ///< logarithmic abscissa (non-positive x are skipped)
-  bool log_y = false;  ///< logarithmic ordinate (non-positive y are skipped)
-  int width = 760;
-  int height = 440;
+  std::string title;    ///< drawn above the plot
+  std::string x_label;  ///< under the abscissa
+  std::string y_label;  ///< beside the ordinate
+  bool log_x = false;   ///< logarithmic abscissa (non-positive x are skipped)
+  bool log_y = false;   ///< logarithmic ordinate (non-positive y are skipped)
+  int width = 760;      ///< in pixels
+  int height = 440;     ///< in pixels
   /// Optional horizontal reference line (e.g. the exact optimum), drawn dashed.
   bool has_reference = false;
-  double reference = 0.0;
-  std::string reference_label;
+  double reference = 0.0;       ///< its ordinate
+  std::string reference_label;  ///< its legend text
   /// Put the legend in rows under the plot instead of in a column on its right (for narrow
   /// charts); the reference label then goes inside the plot.
   bool legend_below = false;
@@ -50,11 +51,11 @@ std::string line_chart(const Chart& chart, const std::vector<Series>& series,
 /// A heat map of a grid: `values` row-major (NaN: a cell with no value, drawn as a wall),
 /// each cell labelled with `labels` (e.g. the value and policy arrows; may be empty).
 struct HeatMap {
-  std::string title;
-  int rows = 0;
-  int cols = 0;
-  std::vector<double> values;
-  std::vector<std::string> labels;
+  std::string title;                ///< drawn above the map
+  int rows = 0;                     ///< grid height
+  int cols = 0;                     ///< grid width
+  std::vector<double> values;       ///< rows × cols, row-major
+  std::vector<std::string> labels;  ///< rows × cols texts, or empty
   /// One character per cell for special cells ('#' wall, 'G' goal, 'C' cliff, 'H' hole, 'S'
   /// start), drawn as an outline colour; may be empty.
   std::vector<char> kinds;
@@ -68,7 +69,8 @@ struct HeatMap {
   /// Draw a colour bar under the map, labelled with the lowest and highest value.
   bool legend = false;
   /// The texts of the colour bar's ends (default: the values with 3 significant digits).
-  std::string legend_low, legend_high;
+  std::string legend_low;   ///< left end of the colour bar
+  std::string legend_high;  ///< right end of the colour bar
 };
 
 /// An SVG heat map (viridis: dark purple low, yellow high).

@@ -18,8 +18,8 @@ namespace mdp::lab {
 
 /// What the pendulum section runs: the full tour, or the `--quick` one for tests.
 struct TourPendulumSettings {
-  bool quick = false;
-  std::uint64_t seed = 0;
+  bool quick = false;      ///< the small settings, for tests
+  std::uint64_t seed = 0;  ///< the seed of every study
 };
 
 /// The section's numbers and the sentences written from them.

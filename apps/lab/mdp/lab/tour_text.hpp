@@ -7,15 +7,20 @@
 
 namespace mdp::lab {
 
-// Terminal styling: bold coloured headings and dim asides, on a terminal only.
+/// Text styling of the tour: bold coloured headings and dim asides (colour only when the
+/// front end says so), heavy or light rules in UTF-8 or ASCII.
 struct Style {
-  bool color = false;
-  bool utf8 = true;
+  bool color = false;  ///< ANSI colours and weights
+  bool utf8 = true;    ///< box-drawing rules; ASCII otherwise
+  /// A heading (bold cyan).
   std::string heading(const std::string& s) const {
     return color ? "\033[1;36m" + s + "\033[0m" : s;
   }
+  /// Bold text.
   std::string bold(const std::string& s) const { return color ? "\033[1m" + s + "\033[0m" : s; }
+  /// Dim text, for asides.
   std::string dim(const std::string& s) const { return color ? "\033[2m" + s + "\033[0m" : s; }
+  /// A horizontal rule of `n` columns, heavy or light.
   std::string rule(std::size_t n, bool heavy) const {
     std::string out;
     for (std::size_t i = 0; i < n; ++i) out += utf8 ? (heavy ? "━" : "─") : (heavy ? "=" : "-");
