@@ -21,8 +21,8 @@ set(MDPLAB_UNITY_SKIP
     classic/td_lambda.cpp classic/td_vs_mc.cpp
     # the tour: thousands(), pct()
     tour_pendulum.cpp
-    # tests/cli: slurp(), without_timing()
-    test_experiment_cli.cpp test_reliability_cli.cpp)
+    # tests/cli: slurp(), without_timing(), split_words()
+    test_experiment_cli.cpp test_reliability_cli.cpp test_walkthrough_docs_cli.cpp)
 
 # Marks the sources of `target` listed above SKIP_UNITY_BUILD_INCLUSION.
 function(mdplab_unity_skips target)
