@@ -1,10 +1,44 @@
 // mdplab: exact solvers and model-free learners for finite MDPs.
 
 #include <iostream>
+#include <string>
 
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mdp/model/error.hpp"
+
+namespace {
+
+// The command-line spelling of an option field a library error suggests changing.
+std::string flag(mdp::OptionField field) {
+  switch (field) {
+    case mdp::OptionField::max_iterations:
+      return "--max-iterations";
+    case mdp::OptionField::epsilon:
+      return "--epsilon";
+    case mdp::OptionField::discount:
+      return "--discount";
+    case mdp::OptionField::max_memory_bytes:
+      return "--max-memory";
+    case mdp::OptionField::row_sum_tolerance:
+      return "--row-tolerance";
+    case mdp::OptionField::runs:
+      return "--runs";
+  }
+  return "";
+}
+
+// The library names its option fields; the user of the CLI is told the flags that set them.
+std::string flag_hint(const mdp::Error& e) {
+  std::string flags;
+  for (const mdp::OptionField field : e.remedies())
+    flags += (flags.empty() ? "" : ", ") + flag(field);
+  if (flags.empty()) return "";
+  return (e.remedies().size() == 1 ? " (command-line option: " : " (command-line options: ") +
+         flags + ")";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"mdplab " MDPLAB_VERSION
@@ -39,7 +73,7 @@ int main(int argc, char** argv) {
     std::cerr << "mdplab: error: " << e.what() << " (see mdplab --help)\n";
     return mdplab::kExitBadInput;
   } catch (const mdp::Error& e) {
-    std::cerr << "mdplab: error: " << e.what() << '\n';
+    std::cerr << "mdplab: error: " << e.what() << flag_hint(e) << '\n';
     return mdplab::kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "mdplab: error: out of memory\n";

@@ -71,8 +71,9 @@ class Reader {
  private:
   // ---- tokens -------------------------------------------------------------------------
   void advance() { tok_ = lex_.next(); }
-  [[noreturn]] void fail(std::size_t line, const std::string& message) const {
-    throw ParseError(file_, line, message);
+  [[noreturn]] void fail(std::size_t line, const std::string& message,
+                         std::vector<OptionField> remedies = {}) const {
+    throw ParseError(file_, line, message, std::move(remedies));
   }
   [[noreturn]] void fail_here(const std::string& message) const { fail(tok_.line, message); }
   bool at_word(std::string_view w) const { return tok_.kind == TokenKind::name && tok_.text == w; }
@@ -253,8 +254,10 @@ class Reader {
            std::to_string(states_.size) + " states x " + std::to_string(actions_.size) +
                " actions" +
                (pomdp_ ? " x " + std::to_string(observations_.size) + " observations" : "") +
-               " would need " + bytes_text(fixed_bytes_) + ", more than the memory limit of " +
-               bytes_text(static_cast<double>(opt_.max_memory_bytes)) + " (see --max-memory)");
+               " would need " + bytes_text(fixed_bytes_) +
+               ", more than the memory limit max_memory_bytes of " +
+               bytes_text(static_cast<double>(opt_.max_memory_bytes)),
+           {OptionField::max_memory_bytes});
     for (Dimension* d : {&states_, &actions_, &observations_})
       if (d->names.empty() && d->size > 0) {
         d->names.reserve(static_cast<std::size_t>(d->size));
@@ -274,8 +277,10 @@ class Reader {
     const double need = fixed_bytes_ + (static_cast<double>(nonzeros_) + extra) * kBytesPerNonzero;
     if (need > static_cast<double>(opt_.max_memory_bytes))
       fail(line,
-           "the transitions would need " + bytes_text(need) + ", more than the memory limit of " +
-               bytes_text(static_cast<double>(opt_.max_memory_bytes)) + " (see --max-memory)");
+           "the transitions would need " + bytes_text(need) +
+               ", more than the memory limit max_memory_bytes of " +
+               bytes_text(static_cast<double>(opt_.max_memory_bytes)),
+           {OptionField::max_memory_bytes});
   }
 
   // ---- indices ------------------------------------------------------------------------
@@ -753,7 +758,7 @@ void Reader::check_rows() {
     warn(first_line, std::to_string(renormalised) + " transition row" +
                          (renormalised == 1 ? "" : "s") + " sum to 1 only within " +
                          fmt_g(worst, 3) + " (first: " + first_where +
-                         "); they were renormalised (use --row-tolerance 1e-12 to refuse them)");
+                         "); they were renormalised (a row_sum_tolerance of 1e-12 refuses them)");
 
   if (!pomdp_) return;
   const int Z = observations_.size;
@@ -920,8 +925,9 @@ CassandraModel Reader::assemble() {
     d.discount = *opt_.discount;
   } else if (!discount_line_) {
     fail(0,
-         "the file has no 'discount:' line, so it cannot be solved (pomdp-solve requires the "
-         "line; add one, or give the discount with --discount)");
+         "the file has no 'discount:' line, so it cannot be solved: add one (pomdp-solve "
+         "requires it), or give the discount option",
+         {OptionField::discount});
   } else {
     d.discount = discount_;
   }

@@ -6,13 +6,39 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mdp {
+
+/// A field of the library's option structs that the user may change to get past an error.
+/// Messages name the field; a front end that spells it otherwise (the CLI's flags) maps it.
+enum class OptionField {
+  max_iterations,     ///< `SolveOptions::max_iterations`
+  epsilon,            ///< `SolveOptions::epsilon`
+  discount,           ///< `CassandraReadOptions::discount`
+  max_memory_bytes,   ///< `CassandraReadOptions::max_memory_bytes`
+  row_sum_tolerance,  ///< `CassandraReadOptions::row_sum_tolerance`
+  runs                ///< `classic::RunOptions::runs`
+};
+
+/// The field's name as the library spells it ("max_iterations", "max_memory_bytes", ...).
+std::string to_string(OptionField field);
 
 /// Base class of every exception thrown by mdplab's library.
 class Error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// @param message what is wrong and what to do, in the library's terms
+  /// @param remedies the option fields whose change would get past the error (none: the input
+  ///        itself must change)
+  explicit Error(const std::string& message, std::vector<OptionField> remedies = {})
+      : std::runtime_error(message), remedies_(std::move(remedies)) {}
+
+  /// The option fields the message suggests changing, in the order it names them.
+  const std::vector<OptionField>& remedies() const noexcept { return remedies_; }
+
+ private:
+  std::vector<OptionField> remedies_;
 };
 
 /// Text input that cannot be read: a model file, a map, a policy file.
@@ -22,7 +48,9 @@ class ParseError : public Error {
   /// @param file   the file name as the user gave it
   /// @param line   1-based line number, or 0 when the error concerns the whole file
   /// @param message what is wrong, without the location
-  ParseError(std::string file, std::size_t line, std::string message);
+  /// @param remedies the option fields whose change would get past the error
+  ParseError(std::string file, std::size_t line, std::string message,
+             std::vector<OptionField> remedies = {});
 
   /// The file name as the user gave it.
   const std::string& file() const noexcept { return file_; }
