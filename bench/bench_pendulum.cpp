@@ -46,7 +46,9 @@ void BM_PendulumSolveBalanceModel(benchmark::State& state) {
   so.record_trace = false;
   const char* methods[] = {"vi", "gs", "pi", "mpi"};
   const char* method = methods[state.range(0)];
-  for (auto _ : state) benchmark::DoNotOptimize(mdp::solve(m.learned.mdp, method, so).iterations);
+  const mdp::SolveMethod solve_method = mdp::parse_solve_method(method);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mdp::solve(m.learned.mdp, solve_method, so).iterations);
   state.SetLabel(method);
 }
 BENCHMARK(BM_PendulumSolveBalanceModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
@@ -59,7 +61,8 @@ void BM_PendulumFly300s(benchmark::State& state) {
   const auto m = learn_pendulum_model_uniform(task, o);
   mdp::SolveOptions so;
   so.record_trace = false;
-  const CellPolicy policy = cell_policy(m.learned.mdp, mdp::solve(m.learned.mdp, "pi", so).policy);
+  const CellPolicy policy = cell_policy(
+      m.learned.mdp, mdp::solve(m.learned.mdp, mdp::SolveMethod::policy_iteration, so).policy);
   FlightOptions fo;
   std::int64_t steps = 0;
   for (auto _ : state) {

@@ -179,13 +179,14 @@ void report_solve(benchmark::State& state, const mdp::Mdp& m, const char* method
   mdp::SolveOptions o;
   o.epsilon = 1e-6;
   o.record_trace = false;
+  const mdp::SolveMethod solve_method = mdp::parse_solve_method(method);
   mdp::Solution sol;
   double solver_peak = 0, rss_during = 0;
   for (auto _ : state) {
     const std::size_t before = g_heap_now.load();
     g_heap_peak.store(before);
     reset_vm_hwm();
-    sol = mdp::solve(m, method, o);
+    sol = mdp::solve(m, solve_method, o);
     rss_during = std::max(rss_during, vm_hwm_bytes());
     solver_peak = std::max(solver_peak, static_cast<double>(g_heap_peak.load() - before));
     benchmark::DoNotOptimize(sol.value.data());
@@ -201,16 +202,17 @@ void report_solve(benchmark::State& state, const mdp::Mdp& m, const char* method
   state.counters["bytes_per_nonzero"] =
       (model + solver_peak) / static_cast<double>(m.num_nonzeros());
   state.counters["solver_bytes_per_nonzero"] = solver_peak / static_cast<double>(m.num_nonzeros());
-  state.SetLabel(sol.evaluation_method.empty()
-                     ? method
-                     : std::string(method) + ", " + sol.evaluation_method + " evaluation");
+  state.SetLabel(!sol.evaluation_method
+                     ? std::string(method)
+                     : std::string(method) + ", " + mdp::to_string(*sol.evaluation_method) +
+                           " evaluation");
 }
 
 void BM_Solve(benchmark::State& state, const char* method) {
   report_solve(state, cached_model(static_cast<mdp::StateIndex>(state.range(0))), method);
 }
 
-// pymdptoolbox's forest-management problem at scale (issue 8: PI and MPI on 10⁴ … 10⁶ states).
+// pymdptoolbox's forest-management problem at scale (PI and MPI on 10⁴ … 10⁶ states).
 const mdp::Mdp& forest_model(long long states) {
   static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
   auto& slot = cache[states];
@@ -267,8 +269,8 @@ BENCHMARK_CAPTURE(BM_Solve, mpi, "mpi")->Arg(10'000)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Solve, lp, "lp")->Arg(1'000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Solve, pi, "pi")->Arg(1'000)->Unit(benchmark::kMillisecond);
 
-// Issue 8's end-to-end cases: PI and MPI on the forest at 10⁴, 10⁵, 10⁶ states and on a
-// 1000×1000 slippery gridworld (10⁶ states, 4 actions, 3 successors).
+// The end-to-end cases of docs/performance.md: PI and MPI on the forest at 10⁴, 10⁵, 10⁶ states and
+// on a 1000×1000 slippery gridworld (10⁶ states, 4 actions, 3 successors).
 BENCHMARK_CAPTURE(BM_SolveForest, pi, "pi")
     ->Arg(10'000)
     ->Arg(100'000)

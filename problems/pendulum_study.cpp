@@ -14,7 +14,7 @@ namespace {
 constexpr std::uint64_t kModelStreams = 0;
 constexpr std::uint64_t kRecordingStreams = 2'000'000'000;
 
-Solution solve_model(const Mdp& m, const std::string& method, double epsilon,
+Solution solve_model(const Mdp& m, SolveMethod method, double epsilon,
                      const StageObserver& observer) {
   SolveOptions so;
   so.epsilon = epsilon;

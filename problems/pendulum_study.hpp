@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The whole pendulum loop behind `mdplab pendulum` (issue 7): learn a tabular model from the
+/// The whole pendulum loop behind `mdplab pendulum`: learn a tabular model from the
 /// simulator, solve it exactly, fly the greedy policy on the true noisy simulator — and, for
 /// comparison, train Watkins's Q(λ) on the simulator directly until it reaches the same bar,
 /// counting the simulator transitions each approach needed.
@@ -41,12 +41,12 @@ struct PendulumStudyOptions {
   PendulumModelSource source = PendulumModelSource::counts;  ///< how the model is learned
   /// N per (cell, force) for `counts` and `fitted` (0: 30 for balance, 200 for swing-up).
   std::int64_t samples = 0;
-  std::int64_t episodes = 3000;        ///< episodes of the `trajectories` design
-  PendulumRecordingOptions recording;  ///< the data of the `fitted` source
-  PendulumFitOptions fit;              ///< the fit of the `fitted` source
-  std::string method = "vi";           ///< the exact solver
-  double epsilon = 1e-6;               ///< its certified tolerance
-  int flights = 100;                   ///< evaluation flights of the final policies
+  std::int64_t episodes = 3000;                       ///< episodes of the `trajectories` design
+  PendulumRecordingOptions recording;                 ///< the data of the `fitted` source
+  PendulumFitOptions fit;                             ///< the fit of the `fitted` source
+  SolveMethod method = SolveMethod::value_iteration;  ///< the exact solver
+  double epsilon = 1e-6;                              ///< its certified tolerance
+  int flights = 100;                                  ///< evaluation flights of the final policies
   /// Steps per evaluation flight (0: 3000 = 300 s for balance, 200 = 20 s for swing-up).
   int flight_steps = 0;
   bool run_q_lambda = true;  ///< also train Q(λ) on the simulator

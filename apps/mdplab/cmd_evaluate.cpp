@@ -77,7 +77,7 @@ void run_evaluate(const EvaluateArgs& a) {
     }
     j["policy"] = policy;
     j["value"] = value;
-    j["method"] = ev.method;
+    j["method"] = mdp::to_string(ev.method);
     j["error_bound"] = ev.error_bound;
     j["residual"] = ev.residual;
     j["max_expected_steps"] = ev.inverse_norm;
@@ -107,9 +107,10 @@ void run_evaluate(const EvaluateArgs& a) {
   std::cout << fmt::format(
       "method  {} evaluation in {:.3g} s ({} {}); every value is within {} of the policy's exact "
       "value\n        (residual {} times at most {} expected {}steps to termination)\n\n",
-      ev.method, ev.seconds, ev.iterations,
-      ev.method == "direct" ? "refinement steps" : "BiCGSTAB iterations", num(ev.error_bound, 3),
-      num(ev.residual, 3), num(ev.inverse_norm, 6), m.discount() < 1.0 ? "discounted " : "");
+      mdp::to_string(ev.method), ev.seconds, ev.iterations,
+      ev.method == mdp::EvaluationMethod::direct ? "refinement steps" : "BiCGSTAB iterations",
+      num(ev.error_bound, 3), num(ev.residual, 3), num(ev.inverse_norm, 6),
+      m.discount() < 1.0 ? "discounted " : "");
   std::vector<std::string> header{"state", cost ? "cost" : "value", "policy"};
   if (a.q)
     for (const auto& name : m.action_names()) header.push_back("Q(" + name + ")");

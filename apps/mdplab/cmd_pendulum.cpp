@@ -1,4 +1,4 @@
-// mdplab pendulum: the pendulum on a cart, from a learned model (issue 7). Learns a tabular
+// mdplab pendulum: the pendulum on a cart, from a learned model. Learns a tabular
 // model from the simulator, solves it exactly, flies the greedy policy on the true noisy
 // simulator, and compares with Q(lambda) trained on the simulator directly.
 
@@ -146,7 +146,7 @@ nlohmann::json pendulum_result_json(const mdp::problems::PendulumStudyResult& r)
   j["transitions_sampled"] = mb.transitions_sampled;
   j["model_transitions"] = mb.model_transitions;
   j["sample_seconds"] = mb.sample_seconds;
-  j["method"] = mb.solution.method;
+  j["method"] = mdp::to_string(mb.solution.method);
   j["iterations"] = mb.solution.iterations;
   j["solve_seconds"] = mb.solution.seconds;
   j["error_bound"] = mb.solution.error_bound;
@@ -289,7 +289,7 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
   std::cout << fmt::format(
       "solve    {}: {} iterations in {:.3f} s, every value within {} of the model's optimum "
       "(gamma {})\n",
-      mb.solution.method, mb.solution.iterations, mb.solution.seconds,
+      mdp::to_string(mb.solution.method), mb.solution.iterations, mb.solution.seconds,
       num(mb.solution.error_bound, 2), num(r.task.gamma));
   const auto& f = mb.flight;
   if (f.flights == 0) {
@@ -327,9 +327,9 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
     rows.push_back({"approach", "simulator transitions", "episodes", "states", "nonzeros",
                     "solve s", "iterations", fmt::format("up {} s", num(flight_seconds)),
                     "mean |theta|"});
-    rows.push_back({"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
-                    std::to_string(mb.states), std::to_string(mb.nonzeros),
-                    fmt::format("{:.3f}", mb.solution.seconds),
+    rows.push_back({"learned model + " + mdp::to_string(mb.solution.method),
+                    thousands(mb.transitions_sampled), "0", std::to_string(mb.states),
+                    std::to_string(mb.nonzeros), fmt::format("{:.3f}", mb.solution.seconds),
                     std::to_string(mb.solution.iterations), pct(f.success_rate),
                     fmt::format("{:.3f}", f.mean_abs_theta_last_10s)});
     // Training stops when the bar is reached, so a learner's numbers are those at the target.
@@ -358,8 +358,8 @@ void print_text(const mdp::problems::PendulumStudyResult& r, const PendulumArgs&
                     "solve s", "iterations", "reached upright", "median time to upright",
                     "reward per step"});
     rows.push_back(
-        {"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
-         std::to_string(mb.states), std::to_string(mb.nonzeros),
+        {"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled),
+         "0", std::to_string(mb.states), std::to_string(mb.nonzeros),
          fmt::format("{:.3f}", mb.solution.seconds), std::to_string(mb.solution.iterations),
          fmt::format("{}/{}", f.reached_upright, f.flights), seconds_text(f.median_time_to_upright),
          fmt::format("{:.3f}", f.mean_reward_per_step)});
@@ -418,7 +418,7 @@ void run_pendulum(const PendulumArgs& a) {
   o.samples = a.samples;
   o.episodes = a.episodes;
   o.seed = a.seed;
-  o.method = a.method;
+  o.method = mdp::parse_solve_method(a.method);
   o.epsilon = a.epsilon;
   o.flights = a.flights;
   if (a.seconds > 0.0)
@@ -487,11 +487,15 @@ void add_pendulum_command(CLI::App& app) {
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
   cmd->add_option("--seed", a->seed, "Seed of every random choice")->default_val(1);
   std::string methods;
-  for (const auto& m : mdp::solver_methods())
-    methods += (methods.empty() ? "" : ", ") + m + " (" + mdp::describe_method(m) + ")";
+  std::vector<std::string> choices;
+  for (const mdp::SolveMethod m : mdp::solver_methods()) {
+    methods +=
+        (methods.empty() ? "" : ", ") + mdp::to_string(m) + " (" + mdp::describe_method(m) + ")";
+    choices.push_back(mdp::to_string(m));
+  }
   cmd->add_option("--method", a->method, "Exact solver for the learned model: " + methods)
       ->default_str("vi")
-      ->check(CLI::IsMember(mdp::solver_methods()));
+      ->check(CLI::IsMember(choices));
   cmd->add_option("--epsilon", a->epsilon, "Certified tolerance of the solver")
       ->default_val(1e-6)
       ->check(CLI::PositiveNumber);

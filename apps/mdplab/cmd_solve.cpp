@@ -105,7 +105,7 @@ nlohmann::json solution_json(const LoadedModel& lm, const mdp::Solution& sol, bo
   const mdp::Mdp& m = lm.mdp;
   nlohmann::json j;
   add_common_json(j, lm);
-  j["method"] = sol.method;
+  j["method"] = mdp::to_string(sol.method);
   nlohmann::json value = nlohmann::json::array(), lower = nlohmann::json::array(),
                  upper = nlohmann::json::array(), policy = nlohmann::json::array(),
                  best = nlohmann::json::array();
@@ -135,7 +135,7 @@ nlohmann::json solution_json(const LoadedModel& lm, const mdp::Solution& sol, bo
   j["seconds"] = sol.seconds;
   j["error_bound"] = number(sol.error_bound);
   j["partial"] = sol.partial;
-  if (!sol.evaluation_method.empty()) j["evaluation_method"] = sol.evaluation_method;
+  if (sol.evaluation_method) j["evaluation_method"] = mdp::to_string(*sol.evaluation_method);
   if (!sol.q.empty()) {
     nlohmann::json q = nlohmann::json::array();
     for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
@@ -185,7 +185,8 @@ void print_solution(const LoadedModel& lm, const mdp::Solution& sol, bool with_t
   const mdp::Mdp& m = lm.mdp;
   const bool cost = m.sense() == mdp::Sense::cost;
   model_header(lm);
-  std::string how = fmt::format("method  {}: {} iterations", sol.method, sol.iterations);
+  std::string how =
+      fmt::format("method  {}: {} iterations", mdp::to_string(sol.method), sol.iterations);
   if (sol.polish_steps > 0)
     how += fmt::format(" (of which {} policy-iteration steps to certify)", sol.polish_steps);
   how += fmt::format(" in {:.3g} s; ", sol.seconds);
@@ -284,16 +285,17 @@ void run_all(const SolveArgs& a, const LoadedModel& lm) {
   mdp::SolveOptions so = solve_options(a);
   Progress progress("solving");
   std::vector<mdp::Solution> sols;
-  for (const auto& method : mdp::solver_methods()) {
-    so.observer = progress_observer(progress, method);
+  for (const mdp::SolveMethod method : mdp::solver_methods()) {
+    so.observer = progress_observer(progress, mdp::to_string(method));
     sols.push_back(mdp::solve(m, method, so));
     if (sols.back().partial) break;
   }
   progress.clear();
   const bool partial = sols.back().partial;
   // The reference is exact policy iteration.
-  const auto ref_it = std::find_if(sols.begin(), sols.end(),
-                                   [](const mdp::Solution& s) { return s.method == "pi"; });
+  const auto ref_it = std::find_if(sols.begin(), sols.end(), [](const mdp::Solution& s) {
+    return s.method == mdp::SolveMethod::policy_iteration;
+  });
   if (ref_it == sols.end()) {
     std::cerr << "mdplab: interrupted before the reference (pi) finished\n";
     exit_code() = kExitInterrupted;
@@ -321,7 +323,7 @@ void run_all(const SolveArgs& a, const LoadedModel& lm) {
     for (double v : ref.value) j["value"].push_back(m.to_user_value(v));
     nlohmann::json methods = nlohmann::json::array();
     for (const auto& r : rows) {
-      nlohmann::json e = {{"method", r.sol->method},
+      nlohmann::json e = {{"method", mdp::to_string(r.sol->method)},
                           {"iterations", r.sol->iterations},
                           {"polish_steps", r.sol->polish_steps},
                           {"seconds", r.sol->seconds},
@@ -354,9 +356,9 @@ void run_all(const SolveArgs& a, const LoadedModel& lm) {
         policy = "same";
       std::string iters = std::to_string(r.sol->iterations);
       if (r.sol->polish_steps > 0) iters += fmt::format(" ({} pi)", r.sol->polish_steps);
-      t.push_back({r.sol->method, iters, num(r.sol->seconds, 3), num(r.sol->error_bound, 3),
-                   num(r.diff, 3), r.diff <= r.sol->error_bound + ref.error_bound ? "yes" : "NO",
-                   policy});
+      t.push_back({mdp::to_string(r.sol->method), iters, num(r.sol->seconds, 3),
+                   num(r.sol->error_bound, 3), num(r.diff, 3),
+                   r.diff <= r.sol->error_bound + ref.error_bound ? "yes" : "NO", policy});
     }
     std::cout << table(t);
     std::cout << "\n\"within bounds\": max |V - V_pi| <= the method's bound + pi's bound. "
@@ -440,7 +442,7 @@ void run_solve(const SolveArgs& a) {
   mdp::SolveOptions so = solve_options(a);
   Progress progress("solving");
   so.observer = progress_observer(progress, a.method);
-  mdp::Solution sol = mdp::solve(lm.mdp, a.method, so);
+  mdp::Solution sol = mdp::solve(lm.mdp, mdp::parse_solve_method(a.method), so);
   progress.clear();
   const double tol = mdp::optimal_action_tolerance(sol.value, sol.error_bound);
   if (a.format == Format::json)
@@ -462,9 +464,9 @@ void add_solve_command(CLI::App& app) {
   add_model_options(cmd, args->model);
   std::string methods = "Solver:";
   std::vector<std::string> choices;
-  for (const auto& m : mdp::solver_methods()) {
-    methods += " " + m + " (" + mdp::describe_method(m) + "),";
-    choices.push_back(m);
+  for (const mdp::SolveMethod m : mdp::solver_methods()) {
+    methods += " " + mdp::to_string(m) + " (" + mdp::describe_method(m) + "),";
+    choices.push_back(mdp::to_string(m));
   }
   methods += " or all (run every method and compare them with pi)";
   choices.push_back("all");

@@ -217,7 +217,7 @@ TourPendulum run_tour_pendulum(const TourPendulumSettings& settings,
   o.task = mdp::problems::PendulumTask::balance();
   o.source = mdp::problems::PendulumModelSource::counts;
   o.seed = settings.seed;
-  o.method = "vi";
+  o.method = mdp::SolveMethod::value_iteration;
   o.epsilon = 1e-6;
   // The quick check of Q(λ)'s greedy policy, stated here because the text reports it (these
   // are run_pendulum_study's balance defaults, so `mdplab pendulum` flies the same checks).

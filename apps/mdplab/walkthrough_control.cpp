@@ -231,7 +231,7 @@ void run_sarsa_vs_q(const ControlArgs& a) {
   const mdp::Mdp& m = lm.mdp;
   const bool cliff = a.problem.rfind("cliff-walk", 0) == 0;
   const mdp::MdpEnvironment proto(m, kEpisodeLimit);
-  const mdp::Solution exact = mdp::solve(m, "pi");
+  const mdp::Solution exact = mdp::solve(m, mdp::SolveMethod::policy_iteration);
   // The most likely start state (the cliff's S): the sampler's start distribution.
   const auto& start_states = proto.sampler()->start_distribution();
   mdp::StateIndex start = 0;

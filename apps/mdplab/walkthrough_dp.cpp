@@ -320,7 +320,8 @@ void run_policy_iteration(const DpArgs& a) {
     for (const auto& e : st.system) text += "    " + equation_text(m, e) + "\n";
     const auto& ev = st.evaluation;
     text += fmt::format("  Solved ({}; error ≤ {}): {}\n",
-                        ev.method == "direct" ? "sparse LU, UMFPACK" : ev.method,
+                        ev.method == mdp::EvaluationMethod::direct ? "sparse LU, UMFPACK"
+                                                                   : mdp::to_string(ev.method),
                         num(ev.error_bound, 2), values_text(m, ev.value, "v_π"));
     text += "  Improvement — Q(s,a) from v_π:\n";
     text +=
@@ -362,18 +363,19 @@ void run_policy_iteration(const DpArgs& a) {
     for (const auto& b : st.backups) backups.push_back(backup_json(m, b));
     nlohmann::json changed = nlohmann::json::array();
     for (mdp::StateIndex s : st.changed) changed.push_back(sname(m, s));
-    sec.steps.push_back(
-        {text,
-         {{"iteration", st.iteration},
-          {"policy", policy_json(m, st.policy)},
-          {"system", system},
-          {"value", values_json(m, ev.value)},
-          {"evaluation",
-           {{"method", ev.method}, {"error_bound", ev.error_bound}, {"residual", ev.residual}}},
-          {"improvement", backups},
-          {"margin", st.margin},
-          {"improved", policy_json(m, st.improved)},
-          {"changed", changed}}});
+    sec.steps.push_back({text,
+                         {{"iteration", st.iteration},
+                          {"policy", policy_json(m, st.policy)},
+                          {"system", system},
+                          {"value", values_json(m, ev.value)},
+                          {"evaluation",
+                           {{"method", mdp::to_string(ev.method)},
+                            {"error_bound", ev.error_bound},
+                            {"residual", ev.residual}}},
+                          {"improvement", backups},
+                          {"margin", st.margin},
+                          {"improved", policy_json(m, st.improved)},
+                          {"changed", changed}}});
   }
   n.sections.push_back(std::move(sec));
 

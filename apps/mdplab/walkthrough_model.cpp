@@ -169,7 +169,7 @@ void run_learned_model(const ModelArgs& a) {
   // The exact solve of the learned model, and the policy flown on the true plant.
   mdp::SolveOptions o;
   o.epsilon = 1e-9;
-  const mdp::Solution sol = mdp::solve(m, "pi", o);
+  const mdp::Solution sol = mdp::solve(m, mdp::SolveMethod::policy_iteration, o);
   pp::FlightOptions fo;
   fo.flights = a.flights;
   fo.steps = task.episode_steps;
@@ -223,7 +223,7 @@ void run_learned_model(const ModelArgs& a) {
               {"transitions", model.transitions},
               {"unvisited_rows", model.unvisited_rows},
               {"solution",
-               {{"method", sol.method},
+               {{"method", mdp::to_string(sol.method)},
                 {"iterations", sol.iterations},
                 {"error_bound", sol.error_bound},
                 {"V", vj},

@@ -44,11 +44,15 @@ TEST_CASE("the epsilon-soft model is the original at 0 and the uniform policy at
   const mdp::Mdp m = mdp::problems::recycling_robot({});
   mdp::SolveOptions o;
   o.epsilon = 1e-10;
-  const auto v = mdp::solve(m, "pi", o).value;
-  const auto v0 = mdp::solve(mdp::classic::epsilon_soft_mdp(m, 0.0), "pi", o).value;
+  const auto v = mdp::solve(m, mdp::SolveMethod::policy_iteration, o).value;
+  const auto v0 =
+      mdp::solve(mdp::classic::epsilon_soft_mdp(m, 0.0), mdp::SolveMethod::policy_iteration, o)
+          .value;
   for (std::size_t s = 0; s < v.size(); ++s) CHECK(v0[s] == Approx(v[s]).margin(1e-8));
   // With ε = 1 every action is the uniform mixture, so the optimum is the uniform policy's value.
-  const auto v1 = mdp::solve(mdp::classic::epsilon_soft_mdp(m, 1.0), "pi", o).value;
+  const auto v1 =
+      mdp::solve(mdp::classic::epsilon_soft_mdp(m, 1.0), mdp::SolveMethod::policy_iteration, o)
+          .value;
   const auto u = mdp::evaluate_policy(m, mdp::uniform_policy(m)).value;
   for (std::size_t s = 0; s < u.size(); ++s) CHECK(v1[s] == Approx(u[s]).margin(1e-8));
   // An ε-greedy policy is a distribution over each state's actions.

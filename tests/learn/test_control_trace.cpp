@@ -103,7 +103,7 @@ TEST_CASE("greedy path follows a policy through the cliff walk", "[learn][trace]
   const Mdp m = mdptest::problem("cliff-walk");
   const StateIndex start = *m.find_state("r3c0");
   // The optimal policy's path: up, 11 × right, down; its return is V*(start) = −13.
-  const Solution sol = solve(m, "pi");
+  const Solution sol = solve(m, SolveMethod::policy_iteration);
   std::vector<int> greedy(static_cast<std::size_t>(m.num_states()), -1);
   for (StateIndex s = 0; s < m.num_states(); ++s)
     if (!m.is_terminal(s))

@@ -48,9 +48,9 @@ void solve_with_every_method(const std::string& spec, bool full_lp) {
     o.epsilon = 1e-8;
     o.record_trace = false;
     std::vector<Solution> sols;
-    for (const char* method : {"vi", "gs", "pi", "mpi", "lp"}) {
-      INFO(spec << " with " << method);
-      if (std::string(method) == "lp" && !full_lp && lp_too_slow(spec)) continue;
+    for (const SolveMethod method : solver_methods()) {
+      INFO(spec << " with " << to_string(method));
+      if (method == SolveMethod::linear_programming && !full_lp && lp_too_slow(spec)) continue;
       Solution s = solve(m, method, o);
       CHECK_FALSE(s.partial);
       CHECK(s.error_bound <= o.epsilon);
@@ -61,7 +61,7 @@ void solve_with_every_method(const std::string& spec, bool full_lp) {
     // Pairwise agreement within the two certified bounds (plus rounding).
     for (std::size_t i = 0; i < sols.size(); ++i)
       for (std::size_t j = i + 1; j < sols.size(); ++j) {
-        INFO(spec << ": " << sols[i].method << " vs " << sols[j].method);
+        INFO(spec << ": " << to_string(sols[i].method) << " vs " << to_string(sols[j].method));
         double diff = 0.0, scale = 1.0;
         for (StateIndex s = 0; s < m.num_states(); ++s) {
           diff = std::max(diff, std::abs(sols[i].value[s] - sols[j].value[s]));
@@ -71,7 +71,7 @@ void solve_with_every_method(const std::string& spec, bool full_lp) {
       }
     // Each method's policy is optimal: its exact value matches V* within the bounds.
     for (const auto& s : sols) {
-      INFO(spec << ": the policy of " << s.method);
+      INFO(spec << ": the policy of " << to_string(s.method));
       const Evaluation e = evaluate_policy(m, s.policy);
       double gap = 0.0, scale = 1.0;
       for (StateIndex st = 0; st < m.num_states(); ++st) {
@@ -88,7 +88,7 @@ void solve_with_every_method(const std::string& spec, bool full_lp) {
 TEST_CASE("every problem solves with vi gs pi mpi and lp and they agree", "[problems][solvers]") {
   const auto methods = solver_methods();
   for (const char* m : {"vi", "gs", "pi", "mpi", "lp"})
-    REQUIRE(std::find(methods.begin(), methods.end(), m) != methods.end());
+    REQUIRE(std::find(methods.begin(), methods.end(), parse_solve_method(m)) != methods.end());
   for (const auto& spec : specs()) solve_with_every_method(spec, false);
   // The LP where the defaults are too slow: the same problems, smaller.
   for (const char* spec : {"car-rental:max_cars=8,max_move=3",
@@ -120,17 +120,17 @@ TEST_CASE("the undiscounted problems through the solver suite", "[problems][solv
   }
   {
     const auto p = problems::make_problem("cliff-walk");
-    const Solution s = solve(p.mdp, "pi", o);
+    const Solution s = solve(p.mdp, SolveMethod::policy_iteration, o);
     CHECK(s.value[state_named(p.mdp, "r3c0")] == Approx(-13.0).margin(1e-8));
   }
   {
     const auto p = problems::make_problem("windy-gridworld");
-    const Solution s = solve(p.mdp, "vi", o);
+    const Solution s = solve(p.mdp, SolveMethod::value_iteration, o);
     CHECK(s.value[state_named(p.mdp, "r3c0")] == Approx(-15.0).margin(1e-8));
   }
   {
     const auto p = problems::make_problem("gamblers");
-    const Solution s = solve(p.mdp, "lp", o);
+    const Solution s = solve(p.mdp, SolveMethod::linear_programming, o);
     CHECK(s.value[state_named(p.mdp, "capital50")] == Approx(0.4).margin(1e-8));
     // mdp::optimal_actions with the certified tolerance finds the tie at capital 51.
     const auto opt =
@@ -143,13 +143,13 @@ TEST_CASE("the undiscounted problems through the solver suite", "[problems][solv
   }
   {
     const auto p = problems::make_problem("random-walk");
-    const Solution s = solve(p.mdp, "pi", o);
+    const Solution s = solve(p.mdp, SolveMethod::policy_iteration, o);
     CHECK(s.value[state_named(p.mdp, "C")] == Approx(0.5).margin(1e-8));
   }
   {
     // Blackjack's V* against the tests' own dynamic programming.
     const auto p = problems::make_problem("blackjack");
-    const Solution s = solve(p.mdp, "pi", o);
+    const Solution s = solve(p.mdp, SolveMethod::policy_iteration, o);
     const auto ref = mdptest::value_iteration_reference(p.mdp, 1e-15);
     for (StateIndex st = 0; st < p.mdp.num_states(); ++st)
       CHECK(s.value[st] == Approx(ref[st]).margin(1e-8));

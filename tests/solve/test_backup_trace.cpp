@@ -186,7 +186,7 @@ TEST_CASE("policy iteration trace replays the solver exactly", "[solve][trace]")
     spec.seed = seed;
     const Mdp m = mdptest::random_mdp(spec);
     SolveOptions o;
-    o.evaluation = EvaluationOptions::Method::direct;
+    o.evaluation = EvaluationMethod::direct;
     const Solution ref = policy_iteration(m, o);
     const PolicyIterationTrace t = trace_policy_iteration(m, o);
     REQUIRE(static_cast<std::int64_t>(t.steps.size()) == ref.iterations);

@@ -1,4 +1,4 @@
-// Numerical edge cases (issue 9), each with its expected behaviour: solved with an honest bound,
+// Numerical edge cases, each with its expected behaviour: solved with an honest bound,
 // or refused with a clear message — never a crash, a hang or a silently wrong value.
 
 #include <catch2/catch.hpp>
@@ -29,7 +29,7 @@ Mdp stay_or_swap(double gamma, double r0, double r1) {
   return b.build();
 }
 
-const std::vector<std::string> kMethods = {"vi", "gs", "pi", "mpi", "lp"};
+const std::vector<SolveMethod> kMethods = solver_methods();
 
 }  // namespace
 
@@ -38,7 +38,7 @@ TEST_CASE("discount 0.9999 solves with every method within the bound", "[solve][
   const Mdp m = stay_or_swap(g, 0.5, 1.0);
   const double v1 = 1.0 / (1.0 - g), v0 = std::max(0.5 / (1.0 - g), g * v1);
   for (const auto& method : kMethods) {
-    INFO(method);
+    INFO(to_string(method));
     SolveOptions o;
     o.epsilon = 1e-6;
     const Solution s = solve(m, method, o);
@@ -56,10 +56,11 @@ TEST_CASE("discount 1 - 1e-9: policy iteration solves and value iteration says w
   // Values are about 1e9 and the system's condition number is 1/(1-g) = 1e9, so rounding
   // alone can move them by hundreds: an absolute epsilon of 1e-6 cannot be certified, and the
   // solver says so instead of pretending.
-  REQUIRE_THROWS_WITH(solve(m, "pi"), Catch::Contains("below what double precision can certify"));
+  REQUIRE_THROWS_WITH(solve(m, SolveMethod::policy_iteration),
+                      Catch::Contains("below what double precision can certify"));
   SolveOptions loose;
   loose.epsilon = 1e4;  // a relative accuracy of 1e-5
-  const Solution s = solve(m, "pi", loose);
+  const Solution s = solve(m, SolveMethod::policy_iteration, loose);
   const double v1 = 1.0 / (1.0 - g);
   CHECK(std::abs(s.value[1] - v1) <= s.error_bound + 1e-6 * v1);
   CHECK(s.error_bound <= 1e4);
@@ -69,7 +70,7 @@ TEST_CASE("discount 1 - 1e-9: policy iteration solves and value iteration says w
   // value iteration certifies the same answer in a handful of sweeps.
   SolveOptions o = loose;
   o.max_iterations = 100;
-  const Solution v = solve(m, "vi", o);
+  const Solution v = solve(m, SolveMethod::value_iteration, o);
   CHECK(std::abs(v.value[1] - v1) <= v.error_bound + 1e-6 * v1);
   CHECK(v.iterations < 10);
   // Two separate absorbing states with different rewards: their increments differ by
@@ -82,7 +83,8 @@ TEST_CASE("discount 1 - 1e-9: policy iteration solves and value iteration says w
   b.add_transition(0, go, 0, 1.0, 1.0);
   b.add_transition(1, go, 1, 1.0, 0.25);
   b.set_discount(g);
-  REQUIRE_THROWS_WITH(solve(b.build(), "vi", o), Catch::Contains("iteration cap"));
+  REQUIRE_THROWS_WITH(solve(b.build(), SolveMethod::value_iteration, o),
+                      Catch::Contains("iteration cap"));
 }
 
 TEST_CASE("a probability of 1e-300 is kept, solved and written back exactly", "[solve][edge]") {
@@ -96,7 +98,7 @@ TEST_CASE("a probability of 1e-300 is kept, solved and written back exactly", "[
   CHECK(r.mdp.probabilities()[1] == 1e-300);
   // V(a) = (1e-300 * (1000 + 0.9 * 10)) / (1 - 0.9): about 1e-296, and V(b) = 10.
   for (const auto& method : kMethods) {
-    INFO(method);
+    INFO(to_string(method));
     SolveOptions o;
     o.epsilon = 1e-9;
     const Solution s = solve(r.mdp, method, o);
@@ -114,18 +116,21 @@ TEST_CASE("rewards of plus and minus 1e300 are solved where the values stay fini
   // V = 1e300 / (1 - 0.5) = 2e300: finite, every method agrees to its bound.
   const Mdp big = stay_or_swap(0.5, -1e300, 1e300);
   // An absolute epsilon of 1e-6 is meaningless at this scale, and refused as such ...
-  REQUIRE_THROWS_WITH(solve(big, "vi"), Catch::Contains("below what double precision can certify"));
+  REQUIRE_THROWS_WITH(solve(big, SolveMethod::value_iteration),
+                      Catch::Contains("below what double precision can certify"));
   // ... while one matched to the scale is certified.
   SolveOptions o;
   o.epsilon = 1e290;
-  for (const auto& method : {"vi", "gs", "pi", "mpi"}) {
-    INFO(method);
+  for (const SolveMethod method :
+       {SolveMethod::value_iteration, SolveMethod::gauss_seidel, SolveMethod::policy_iteration,
+        SolveMethod::modified_policy_iteration}) {
+    INFO(to_string(method));
     const Solution s = solve(big, method, o);
     CHECK(s.value[1] == Approx(2e300).epsilon(1e-12));
     CHECK(s.error_bound <= 1e290);
   }
   // Clp works to absolute tolerances: it refuses such rewards instead of aborting.
-  REQUIRE_THROWS_WITH(solve(big, "lp", o),
+  REQUIRE_THROWS_WITH(solve(big, SolveMethod::linear_programming, o),
                       Catch::Contains("cannot handle expected rewards as large as 1e+300"));
   // At discount 0.999 the values would be 1e303 ... fine; at 1e306 they overflow double:
   // refused with a message rather than returned as infinity.
@@ -133,7 +138,7 @@ TEST_CASE("rewards of plus and minus 1e300 are solved where the values stay fini
   SolveOptions h;
   h.epsilon = 1e300;
   for (const auto& method : kMethods) {
-    INFO(method);
+    INFO(to_string(method));
     REQUIRE_THROWS_AS(solve(huge, method, h), Error);
   }
 }
@@ -146,7 +151,7 @@ TEST_CASE("a model where every row is a self-loop", "[solve][edge]") {
   b.set_discount(0.8);
   const Mdp m = b.build();
   for (const auto& method : kMethods) {
-    INFO(method);
+    INFO(to_string(method));
     SolveOptions o;
     o.epsilon = 1e-10;
     const Solution s = solve(m, method, o);
@@ -158,7 +163,8 @@ TEST_CASE("a model where every row is a self-loop", "[solve][edge]") {
   c.add_state("x");
   c.add_transition(0, c.add_action("stay"), 0, 1.0, -1.0);
   c.set_discount(1.0);
-  REQUIRE_THROWS_WITH(solve(c.build(), "pi"), Catch::Contains("state 'x'"));
+  REQUIRE_THROWS_WITH(solve(c.build(), SolveMethod::policy_iteration),
+                      Catch::Contains("state 'x'"));
 }
 
 TEST_CASE("a one-state one-action model", "[solve][edge]") {
@@ -168,7 +174,7 @@ TEST_CASE("a one-state one-action model", "[solve][edge]") {
   b.set_discount(0.9);
   const Mdp m = b.build();
   for (const auto& method : kMethods) {
-    INFO(method);
+    INFO(to_string(method));
     SolveOptions o;
     o.epsilon = 1e-10;
     const Solution s = solve(m, method, o);
@@ -180,7 +186,7 @@ TEST_CASE("a one-state one-action model", "[solve][edge]") {
   z.add_state("only");
   z.add_transition(0, z.add_action("act"), 0, 1.0, 0.0);
   z.set_discount(1.0);
-  CHECK(solve(z.build(), "vi").value[0] == 0.0);
+  CHECK(solve(z.build(), SolveMethod::value_iteration).value[0] == 0.0);
 }
 
 TEST_CASE("a state without actions must be declared terminal", "[solve][edge]") {

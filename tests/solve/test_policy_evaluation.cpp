@@ -67,13 +67,13 @@ TEST_CASE("policy evaluation of a deterministic policy matches the hand-solved 2
   const Mdp m = two_state(0.9);
   // v_A = 1 + 0.9 (v_A + v_B)/2 and v_B = 2 + 0.9 v_A give v_A = 1.9 / 0.145.
   const double vA = 1.9 / 0.145, vB = 2.0 + 0.9 * vA;
-  for (auto method : {EvaluationOptions::Method::direct, EvaluationOptions::Method::iterative}) {
+  for (auto method : {EvaluationMethod::direct, EvaluationMethod::iterative}) {
     EvaluationOptions o;
     o.method = method;
     o.tolerance = 1e-12;
     const Evaluation ev = evaluate_policy(m, Policy{0, 2}, o);
-    INFO(ev.method);
-    CHECK(ev.method == to_string(method));
+    INFO(to_string(ev.method));
+    CHECK(ev.method == method);
     CHECK(ev.error_bound <= 1e-12);
     CHECK(std::abs(ev.value[0] - vA) <= ev.error_bound + 4e-15 * vA);
     CHECK(std::abs(ev.value[1] - vB) <= ev.error_bound + 4e-15 * vB);
@@ -87,7 +87,7 @@ TEST_CASE("policy evaluation of a stochastic policy matches the hand-solved 2x2 
   // pi(x|A) = 1/4, pi(z|A) = 3/4: P_pi(A) = (1/8, 7/8), r_pi(A) = 1/4, so
   // v_A = 0.25 + 0.9 (v_A/8 + 7 v_B/8) with v_B = 2 + 0.9 v_A: v_A = 1.825 / 0.17875.
   const double vA = 1.825 / 0.17875, vB = 2.0 + 0.9 * vA;
-  for (auto method : {EvaluationOptions::Method::direct, EvaluationOptions::Method::iterative}) {
+  for (auto method : {EvaluationMethod::direct, EvaluationMethod::iterative}) {
     EvaluationOptions o;
     o.method = method;
     const Evaluation ev = evaluate_policy(m, StochasticPolicy{0.25, 0.75, 1.0}, o);
@@ -105,7 +105,7 @@ TEST_CASE("policy evaluation with discount 1 solves a proper policy and bounds i
           "[solve][evaluation][ssp]") {
   const Mdp m = episodic();
   // v0 = -1 + v1/2, v1 = -2 + v0: v0 = -4, v1 = -6. Expected steps: t0 = 3, t1 = 4.
-  for (auto method : {EvaluationOptions::Method::direct, EvaluationOptions::Method::iterative}) {
+  for (auto method : {EvaluationMethod::direct, EvaluationMethod::iterative}) {
     EvaluationOptions o;
     o.method = method;
     const Evaluation ev = evaluate_policy(m, Policy{0, 1, kNoRow}, o);
@@ -153,8 +153,8 @@ TEST_CASE("direct and iterative policy evaluation agree within their certified b
       const Mdp m = mdptest::random_mdp(spec);
       const Policy p = first_action_policy(m);
       EvaluationOptions d, it;
-      d.method = EvaluationOptions::Method::direct;
-      it.method = EvaluationOptions::Method::iterative;
+      d.method = EvaluationMethod::direct;
+      it.method = EvaluationMethod::iterative;
       it.tolerance = 1e-9;
       const Evaluation a = evaluate_policy(m, p, d), b = evaluate_policy(m, p, it);
       INFO("gamma " << gamma << " seed " << seed);
@@ -181,7 +181,7 @@ TEST_CASE("automatic policy evaluation switches to the iterative method when LU 
   const Mdp m = mdptest::random_mdp(spec);
   const Policy p = first_action_policy(m);
   const Evaluation ev = evaluate_policy(m, p);
-  CHECK(ev.method == "iterative");
+  CHECK(ev.method == EvaluationMethod::iterative);
   CHECK(ev.error_bound <= 1e-10);
   // Independent reference: 400 Jacobi sweeps leave an error below 0.9^400 * 10 < 1e-17.
   const auto ref = jacobi_reference(m, p, 400);
@@ -192,7 +192,7 @@ TEST_CASE("automatic policy evaluation switches to the iterative method when LU 
   // A small model is factorised.
   spec.states = 50;
   const Mdp small = mdptest::random_mdp(spec);
-  CHECK(evaluate_policy(small, first_action_policy(small)).method == "direct");
+  CHECK(evaluate_policy(small, first_action_policy(small)).method == EvaluationMethod::direct);
 }
 
 TEST_CASE("a NaN in a candidate solution makes its residual bound infinite",
@@ -207,7 +207,7 @@ TEST_CASE("a NaN in a candidate solution makes its residual bound infinite",
   CHECK(std::isinf(sys.residual_bound({std::nan(""), vB}, nullptr, false)));
   // A non-finite initial guess is ignored rather than propagated.
   EvaluationOptions o;
-  o.method = EvaluationOptions::Method::iterative;
+  o.method = EvaluationMethod::iterative;
   o.tolerance = 1e-10;
   const std::vector<double> guess{std::nan(""), 1.0};
   o.initial_guess = guess;

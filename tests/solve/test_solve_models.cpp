@@ -43,13 +43,13 @@ bool lp_in_budget(const Mdp& m) {
 void all_methods_agree(const Mdp& m, const std::string& what) {
   SolveOptions ro;
   ro.epsilon = 1e-6;
-  const Solution first = solve(m, "pi", ro);
+  const Solution first = solve(m, SolveMethod::policy_iteration, ro);
   SolveOptions o;
   o.epsilon = epsilon_for(m, first);
-  const Solution ref = solve(m, "pi", o);
+  const Solution ref = solve(m, SolveMethod::policy_iteration, o);
   for (const auto& method : solver_methods()) {
-    if (method == "lp" && !lp_in_budget(m)) continue;
-    INFO(what << " method " << method << " epsilon " << o.epsilon);
+    if (method == SolveMethod::linear_programming && !lp_in_budget(m)) continue;
+    INFO(what << " method " << to_string(method) << " epsilon " << o.epsilon);
     const Solution s = solve(m, method, o);
     CHECK(s.error_bound <= o.epsilon);
     double d = 0;
@@ -113,7 +113,7 @@ TEST_CASE("concert.POMDP: the discount-1 file with finite total reward solves to
   REQUIRE(m.discount() == 1.0);
   for (const auto& method : solver_methods()) {
     const Solution s = solve(m, method);
-    INFO(method);
+    INFO(to_string(method));
     CHECK(s.value == std::vector<double>{0.0, 0.0});
     CHECK(m.row_action_name(s.policy[1]) == "nothing");
   }

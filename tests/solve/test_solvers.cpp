@@ -68,7 +68,7 @@ TEST_CASE("every method finds the closed-form values of stay-or-go", "[solve][me
       SolveOptions o;
       o.epsilon = 1e-10;
       const Solution s = solve(m, method, o);
-      INFO(method << " gamma " << gamma);
+      INFO(to_string(method) << " gamma " << gamma);
       CHECK(s.method == method);
       CHECK(s.error_bound <= 1e-10);
       CHECK(std::abs(s.value[0] - vA) <= s.error_bound + 1e-14 * vA);
@@ -99,7 +99,7 @@ TEST_CASE("every method finds the best closed-form policy of the recycling robot
           SolveOptions o;
           o.epsilon = 1e-10;
           const Solution s = solve(m, method, o);
-          INFO(method << " alpha " << alpha << " beta " << beta << " gamma " << gamma);
+          INFO(to_string(method) << " alpha " << alpha << " beta " << beta << " gamma " << gamma);
           CHECK(std::abs(s.value[0] - best_h) <= s.error_bound + 1e-13);
           CHECK(std::abs(s.value[1] - best_l) <= s.error_bound + 1e-13);
         }
@@ -126,15 +126,15 @@ TEST_CASE("the certified bound of every method is honest on random MDPs", "[solv
       ++models;
       SolveOptions ro;
       ro.epsilon = 1e-9;
-      ro.evaluation = EvaluationOptions::Method::direct;
-      const Solution ref = solve(m, "pi", ro);
+      ro.evaluation = EvaluationMethod::direct;
+      const Solution ref = solve(m, SolveMethod::policy_iteration, ro);
       REQUIRE(ref.error_bound <= 1e-9);
       const double eps = gamma < 0.995 ? 1e-9 : 1e-8;
       for (const auto& method : solver_methods()) {
         SolveOptions o;
         o.epsilon = eps;
         const Solution s = solve(m, method, o);
-        INFO(method << " gamma " << gamma << " seed " << seed);
+        INFO(to_string(method) << " gamma " << gamma << " seed " << seed);
         CHECK(s.error_bound <= eps);
         CHECK(max_diff(s.value, ref.value) <= s.error_bound + ref.error_bound);
         for (StateIndex x = 0; x < m.num_states(); ++x) {
@@ -184,11 +184,11 @@ TEST_CASE("every method agrees at epsilon 1e-10 on models full of ties", "[solve
   const Mdp m(std::move(t));
   SolveOptions o;
   o.epsilon = 1e-10;
-  const Solution ref = solve(m, "pi", o);
+  const Solution ref = solve(m, SolveMethod::policy_iteration, o);
   CHECK(ref.iterations <= 2);
   for (const auto& method : solver_methods()) {
     const Solution s = solve(m, method, o);
-    INFO(method);
+    INFO(to_string(method));
     CHECK(max_diff(s.value, ref.value) <= s.error_bound + ref.error_bound);
   }
 }
@@ -207,7 +207,7 @@ TEST_CASE(
       const Mdp m = mdptest::random_mdp(spec);
       SolveOptions o;
       o.epsilon = 1e-10;
-      const Solution s = solve(m, "lp", o);
+      const Solution s = solve(m, SolveMethod::linear_programming, o);
       REQUIRE(s.lp.has_value());
       const LpReport& lp = *s.lp;
       INFO("gamma " << gamma << " seed " << seed);
@@ -238,12 +238,13 @@ TEST_CASE("every method stops at the iteration cap with a clear error", "[solve]
   problems::RecyclingRobotParams p;
   p.gamma = 0.999;
   const Mdp m = problems::recycling_robot(p);
-  for (const std::string method : {"vi", "gs", "mpi"}) {
+  for (const SolveMethod method : {SolveMethod::value_iteration, SolveMethod::gauss_seidel,
+                                   SolveMethod::modified_policy_iteration}) {
     SolveOptions o;
     o.epsilon = 1e-9;
     o.max_iterations = 3;
     o.mpi_sweeps = 1;
-    INFO(method);
+    INFO(to_string(method));
     REQUIRE_THROWS_WITH(solve(m, method, o), Catch::Contains("iteration cap (3 ") &&
                                                  Catch::Contains("with error bound"));
   }
@@ -254,7 +255,8 @@ TEST_CASE("every method stops at the iteration cap with a clear error", "[solve]
   const Mdp r = mdptest::random_mdp(spec);
   SolveOptions o;
   o.max_iterations = 1;
-  REQUIRE_THROWS_WITH(solve(r, "pi", o), Catch::Contains("iteration cap (1 improvement steps)"));
+  REQUIRE_THROWS_WITH(solve(r, SolveMethod::policy_iteration, o),
+                      Catch::Contains("iteration cap (1 improvement steps)"));
 }
 
 TEST_CASE("an epsilon below double precision is refused rather than faked", "[solve][methods]") {
@@ -264,14 +266,18 @@ TEST_CASE("an epsilon below double precision is refused rather than faked", "[so
   for (const auto& method : solver_methods()) {
     SolveOptions o;
     o.epsilon = 1e-16;
-    INFO(method);
+    INFO(to_string(method));
     REQUIRE_THROWS_WITH(solve(m, method, o), Catch::Contains("below what double precision"));
   }
 }
 
-TEST_CASE("solve rejects unknown methods and lists the known ones", "[solve][methods]") {
-  REQUIRE_THROWS_WITH(solve(stay_or_go(0.9), "simplex"),
-                      Catch::Contains("unknown method 'simplex'") && Catch::Contains("vi, gs"));
+TEST_CASE("parse_solve_method rejects unknown methods and lists the known ones",
+          "[solve][methods]") {
+  REQUIRE_THROWS_AS(parse_solve_method("simplex"), InvalidArgument);
+  REQUIRE_THROWS_WITH(parse_solve_method("simplex"), Catch::Contains("unknown method 'simplex'") &&
+                                                         Catch::Contains("vi, gs, pi, mpi, lp"));
+  for (const SolveMethod method : solver_methods())
+    CHECK(parse_solve_method(to_string(method)) == method);
 }
 
 TEST_CASE("solve fills Q values on request", "[solve][methods]") {
@@ -279,7 +285,7 @@ TEST_CASE("solve fills Q values on request", "[solve][methods]") {
   o.compute_q = true;
   o.epsilon = 1e-10;
   const Mdp m = stay_or_go(0.5);
-  const Solution s = solve(m, "pi", o);
+  const Solution s = solve(m, SolveMethod::policy_iteration, o);
   REQUIRE(s.q.size() == 3);
   // Q(A, stay) = 1 + 0.5 V(A) = 1 + 0.5 (5 + 0.5 * 4) = 4.5; Q(A, go) = 7; Q(B, stay) = 4.
   CHECK(s.q[0] == Approx(4.5));

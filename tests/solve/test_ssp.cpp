@@ -91,7 +91,7 @@ TEST_CASE("discount 1: every method finds the gambler's-ruin durations", "[solve
       SolveOptions o;
       o.epsilon = 1e-9;
       const Solution s = solve(m, method, o);
-      INFO(method << " wait " << wait);
+      INFO(to_string(method) << " wait " << wait);
       REQUIRE(s.total_reward.has_value());
       // The expected duration of the symmetric walk from i is i (N - i).
       for (int i = 0; i <= N; ++i)
@@ -110,7 +110,7 @@ TEST_CASE("discount 1: concert's zero-reward component solves to V* = 0", "[solv
     SolveOptions o;
     o.epsilon = 1e-10;
     const Solution s = solve(m, method, o);
-    INFO(method);
+    INFO(to_string(method));
     CHECK(s.value[0] == 0.0);
     CHECK(s.value[1] == 0.0);
     CHECK(s.error_bound <= 1e-10);
@@ -134,7 +134,7 @@ TEST_CASE("discount 1: leaving a zero-reward component through its best exit", "
   const Mdp m = component_with_exit(3.0);
   for (const auto& method : solver_methods()) {
     const Solution s = solve(m, method, tight());
-    INFO(method);
+    INFO(to_string(method));
     CHECK(s.value[0] == Approx(3.0).epsilon(1e-14));
     CHECK(s.value[1] == Approx(3.0).epsilon(1e-14));
     CHECK(m.row_action_name(s.policy[0]) == "move");
@@ -145,7 +145,7 @@ TEST_CASE("discount 1: leaving a zero-reward component through its best exit", "
   }
   // Exit worth -3: staying in the component forever (V* = 0) beats every exit.
   const Mdp n = component_with_exit(-3.0);
-  const Solution s = solve(n, "pi", tight());
+  const Solution s = solve(n, SolveMethod::policy_iteration, tight());
   CHECK(s.value[0] == 0.0);
   CHECK(s.value[1] == 0.0);
   CHECK(n.row_action_name(s.policy[0]) == "move");
@@ -165,7 +165,7 @@ TEST_CASE("discount 1: a cycle that collects reward forever is refused", "[solve
   b.set_discount(1.0);
   const Mdp m = b.build();
   for (const auto& method : solver_methods()) {
-    INFO(method);
+    INFO(to_string(method));
     REQUIRE_THROWS_AS(solve(m, method), SolverError);
     REQUIRE_THROWS_WITH(solve(m, method),
                         Catch::Contains("state 'farm' under action 'work' can collect reward "
@@ -191,7 +191,7 @@ TEST_CASE("discount 1: a mixed-sign cycle of negative average is solved, not ref
   const Mdp m = b.build();
   for (const auto& method : solver_methods()) {
     const Solution s = solve(m, method, tight());
-    INFO(method);
+    INFO(to_string(method));
     CHECK(s.value[0] == Approx(0.0).margin(1e-12));
     CHECK(s.value[1] == Approx(-5.0).epsilon(1e-13));
   }
@@ -209,7 +209,8 @@ TEST_CASE("discount 1: a cycle whose rewards average zero but are not zero is re
   b.add_transition(0, quit, 2, 1.0, 0.0);
   b.set_terminal(2);
   b.set_discount(1.0);
-  REQUIRE_THROWS_WITH(solve(b.build(), "pi"), Catch::Contains("averaging zero but not all zero"));
+  REQUIRE_THROWS_WITH(solve(b.build(), SolveMethod::policy_iteration),
+                      Catch::Contains("averaging zero but not all zero"));
 }
 
 TEST_CASE("discount 1: a state that can never terminate is refused by name", "[solve][ssp]") {
@@ -225,7 +226,7 @@ TEST_CASE("discount 1: a state that can never terminate is refused by name", "[s
   b.set_discount(1.0);
   const Mdp m = b.build();
   for (const auto& method : solver_methods()) {
-    INFO(method);
+    INFO(to_string(method));
     REQUIRE_THROWS_WITH(solve(m, method),
                         Catch::Contains("state 'trap' can never reach a terminal state"));
   }
@@ -234,7 +235,7 @@ TEST_CASE("discount 1: a state that can never terminate is refused by name", "[s
   c.add_state("only");
   c.add_transition(0, c.add_action("loop"), 0, 1.0, -1.0);
   c.set_discount(1.0);
-  REQUIRE_THROWS_WITH(solve(c.build(), "vi"),
+  REQUIRE_THROWS_WITH(solve(c.build(), SolveMethod::value_iteration),
                       Catch::Contains("state 'only' can never reach a terminal state") &&
                           Catch::Contains("the model has no terminal state"));
 }
@@ -268,13 +269,13 @@ TEST_CASE("discount 1: random models are solved by every method or refused by ev
     // The refused models' values are ~1e6 and certified only roughly; the solved ones are checked
     // against 1e-6 below.
     po.epsilon = 1e12;
-    const Solution reference = solve(discounted, "pi", po);
+    const Solution reference = solve(discounted, SolveMethod::policy_iteration, po);
     SolveOptions o;
     o.epsilon = 1e-9;
     Solution ref;
     INFO("seed " << seed);
     try {
-      ref = solve(m, "pi", o);
+      ref = solve(m, SolveMethod::policy_iteration, o);
     } catch (const SolverError& e) {
       ++refused;
       CHECK(std::string(e.what()).find("can collect reward forever") != std::string::npos);
@@ -291,7 +292,7 @@ TEST_CASE("discount 1: random models are solved by every method or refused by ev
       CHECK(std::abs(ref.value[x] - reference.value[x]) <= 1e-3);
     for (const auto& method : solver_methods()) {
       const Solution s = solve(m, method, o);
-      INFO(method);
+      INFO(to_string(method));
       double d = 0;
       for (StateIndex x = 0; x < m.num_states(); ++x)
         d = std::max(d, std::abs(s.value[x] - ref.value[x]));

@@ -30,9 +30,9 @@ TEST_CASE("solutions are bit-for-bit the same with one thread and with several",
     o.epsilon = 1e-3;
     o.record_trace = false;
     std::vector<Solution> out;
-    for (const char* method : {"vi"}) out.push_back(solve(m, method, o));
+    out.push_back(solve(m, SolveMethod::value_iteration, o));
     EvaluationOptions eo;
-    eo.method = EvaluationOptions::Method::iterative;
+    eo.method = EvaluationMethod::iterative;
     eo.tolerance = 1e-6;
     Evaluation ev = evaluate_policy(m, uniform_policy(m), eo);
     return std::make_pair(out, ev);
@@ -41,7 +41,7 @@ TEST_CASE("solutions are bit-for-bit the same with one thread and with several",
   const auto several = run(std::max(2, saved));
   omp_set_num_threads(saved);
   for (std::size_t i = 0; i < one.first.size(); ++i) {
-    INFO(one.first[i].method);
+    INFO(to_string(one.first[i].method));
     CHECK(one.first[i].value == several.first[i].value);
     CHECK(one.first[i].policy == several.first[i].policy);
     CHECK(one.first[i].error_bound == several.first[i].error_bound);
@@ -49,5 +49,5 @@ TEST_CASE("solutions are bit-for-bit the same with one thread and with several",
   }
   CHECK(one.second.value == several.second.value);
   CHECK(one.second.iterations == several.second.iterations);
-  CHECK(one.second.method == "iterative");
+  CHECK(one.second.method == EvaluationMethod::iterative);
 }

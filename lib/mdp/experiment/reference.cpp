@@ -30,7 +30,7 @@ ExactReference prediction_reference(const Mdp& m, const StochasticPolicy& pi,
   ref.q = q_values(m, ref.v);
   ref.start = std::move(start);
   ref.start_value = dot(ref.start, ref.v);
-  ref.method = "policy evaluation (" + e.method + ")";
+  ref.method = "policy evaluation (" + to_string(e.method) + ")";
   ref.error_bound = e.error_bound;
   return ref;
 }
@@ -40,7 +40,7 @@ ExactReference control_reference(const Mdp& m, std::vector<double> start) {
   options.epsilon = 1e-10;
   options.record_trace = false;
   options.compute_q = true;
-  Solution sol = solve(m, "pi", options);
+  Solution sol = solve(m, SolveMethod::policy_iteration, options);
   ExactReference ref;
   ref.kind = LearnerKind::control;
   ref.optimal_rows =
@@ -51,7 +51,7 @@ ExactReference control_reference(const Mdp& m, std::vector<double> start) {
   ref.start_value = dot(ref.start, ref.v);
   ref.method = "policy iteration (" + std::to_string(sol.iterations) +
                (sol.iterations == 1 ? " iteration" : " iterations") +
-               (sol.evaluation_method.empty() ? "" : ", " + sol.evaluation_method) + ")";
+               (sol.evaluation_method ? ", " + to_string(*sol.evaluation_method) : "") + ")";
   ref.error_bound = sol.error_bound;
   return ref;
 }

@@ -112,7 +112,7 @@ PolicyIterationTrace trace_policy_iteration(const Mdp& m, const SolveOptions& op
         "the policy-iteration trace needs a discount below 1 (this model has discount 1)");
   SolveOptions o = options;
   o.record_trace = true;
-  o.evaluation = EvaluationOptions::Method::direct;
+  o.evaluation = EvaluationMethod::direct;
   PolicyIterationTrace t;
   t.solution = policy_iteration(m, o);
 
@@ -125,7 +125,7 @@ PolicyIterationTrace trace_policy_iteration(const Mdp& m, const SolveOptions& op
     bellman_sweep(m, zero, w, pi);
   }
   EvaluationOptions eo;
-  eo.method = EvaluationOptions::Method::direct;
+  eo.method = EvaluationMethod::direct;
   std::vector<double> w(S, 0.0);
   for (std::int64_t n = 1; n <= t.solution.iterations; ++n) {
     PolicyIterationStep step;

@@ -78,7 +78,7 @@ Solution gauss_seidel(const Mdp& m, const SolveOptions& options,
   const auto S = static_cast<std::size_t>(m.num_states());
   Stopwatch clock;
   Solution sol;
-  sol.method = "gs";
+  sol.method = SolveMethod::gauss_seidel;
   std::vector<double> v = huge_page_vector(S, 0.0), w = huge_page_vector(S, 0.0);
   if (initial) {
     if (initial->size() != S)
@@ -122,9 +122,10 @@ Solution gauss_seidel(const Mdp& m, const SolveOptions& options,
         if (options.record_trace) sol.trace.push_back(rec);
         if (!certified && !stop)
           throw SolverError("Gauss-Seidel value iteration reached the iteration cap (" +
-                            std::to_string(n) + " sweeps) with error bound " + sci(half) +
-                            ", above epsilon " + sci(options.epsilon) +
-                            "; raise --max-iterations or --epsilon");
+                                std::to_string(n) + " sweeps) with error bound " + sci(half) +
+                                ", above epsilon " + sci(options.epsilon) +
+                                "; raise max_iterations or epsilon",
+                            {OptionField::max_iterations, OptionField::epsilon});
         macqueen_certificate(m, v, w, rho, sol);
         sol.policy = jacobi_greedy;
         sol.iterations = n;

@@ -155,7 +155,7 @@ Solution linear_programming(const Mdp& m, const SolveOptions& options) {
   SolveOptions polish = options;
   polish.observer = nullptr;  // the LP itself reports no iterations; keep the observer quiet
   Solution sol = policy_iteration(m, polish, &lp.policy);
-  sol.method = "lp";
+  sol.method = SolveMethod::linear_programming;
   sol.polish_steps = sol.iterations;
   sol.iterations = lp.report.simplex_iterations + sol.polish_steps;
   double dev = 0.0;

@@ -79,7 +79,7 @@ Solution modified_policy_iteration(const Mdp& m, const SolveOptions& options) {
   const auto S = static_cast<std::size_t>(m.num_states());
   Stopwatch clock;
   Solution sol;
-  sol.method = "mpi";
+  sol.method = SolveMethod::modified_policy_iteration;
   std::vector<double> v = mpi_initial_values(m), w = huge_page_vector(S, 0.0),
                       u = huge_page_vector(S, 0.0);
   Policy greedy(S, kNoRow);
@@ -117,9 +117,10 @@ Solution modified_policy_iteration(const Mdp& m, const SolveOptions& options) {
                           sci(bound) + " at discount " + sci(gamma) + "); use a larger epsilon");
       if (!done && !stop)
         throw SolverError("modified policy iteration reached the iteration cap (" +
-                          std::to_string(n) + " iterations) with error bound " + sci(bound) +
-                          ", above epsilon " + sci(options.epsilon) +
-                          "; raise --max-iterations or --epsilon");
+                              std::to_string(n) + " iterations) with error bound " + sci(bound) +
+                              ", above epsilon " + sci(options.epsilon) +
+                              "; raise max_iterations or epsilon",
+                          {OptionField::max_iterations, OptionField::epsilon});
       sol.policy = greedy;
       sol.iterations = n;
       sol.partial = stop && !done;

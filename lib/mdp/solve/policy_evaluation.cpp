@@ -286,22 +286,22 @@ IterativeResult solve_iterative(const PolicySystem& sys, bool ones, std::vector<
 
 }  // namespace
 
-std::string to_string(EvaluationOptions::Method method) {
+std::string to_string(EvaluationMethod method) {
   switch (method) {
-    case EvaluationOptions::Method::automatic:
+    case EvaluationMethod::automatic:
       return "automatic";
-    case EvaluationOptions::Method::direct:
+    case EvaluationMethod::direct:
       return "direct";
-    case EvaluationOptions::Method::iterative:
+    case EvaluationMethod::iterative:
       return "iterative";
   }
   return "?";
 }
 
-EvaluationOptions::Method parse_evaluation_method(std::string_view name) {
-  if (name == "automatic" || name == "auto") return EvaluationOptions::Method::automatic;
-  if (name == "direct") return EvaluationOptions::Method::direct;
-  if (name == "iterative") return EvaluationOptions::Method::iterative;
+EvaluationMethod parse_evaluation_method(std::string_view name) {
+  if (name == "automatic" || name == "auto") return EvaluationMethod::automatic;
+  if (name == "direct") return EvaluationMethod::direct;
+  if (name == "iterative") return EvaluationMethod::iterative;
   throw InvalidArgument("unknown evaluation method '" + std::string(name) +
                         "' (use automatic, direct or iterative)");
 }
@@ -321,7 +321,7 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
   const auto n = static_cast<std::size_t>(sys.size());
   const double gamma = sys.discount();
   Evaluation ev;
-  using Method = EvaluationOptions::Method;
+  using Method = EvaluationMethod;
   Method method = options.method;
 
   UmfPackLU lu;
@@ -363,7 +363,7 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
   }
 
   if (factorised) {
-    ev.method = "direct";
+    ev.method = EvaluationMethod::direct;
     double rbound = solve_refined(lu, sys, sys.rhs(), false, ev.value, ev.iterations);
     std::vector<double> tau;
     std::int64_t unused = 0;
@@ -375,7 +375,7 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
           "expected number of steps to termination cannot be bounded)");
     ev.residual = rbound;
   } else {
-    ev.method = "iterative";
+    ev.method = EvaluationMethod::iterative;
     // The norm of the inverse first: 1/(1−γ) when γ < 1, else from τ (needed to know how
     // small the residual must be).
     if (gamma < 1.0) {

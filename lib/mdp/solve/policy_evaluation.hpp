@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mdp/model/policy.hpp"
@@ -14,23 +15,24 @@
 
 namespace mdp {
 
+/// The linear solver of `evaluate_policy`.
+enum class EvaluationMethod {
+  /// Direct for systems of at most 200 states, or of at most 5·10⁵ nonzeros when UMFPACK's
+  /// symbolic analysis predicts a cheap factorisation (at most about 2·10⁹ flops and 1 GB);
+  /// iterative otherwise (models too large to analyse, or whose sparsity pattern fills in, as
+  /// random graphs do: 10⁴ random states already cost 7·10¹⁰ flops to factorise).
+  automatic,
+  /// Sparse LU factorisation with UMFPACK (Eigen's `UmfPackLU`), plus iterative refinement.
+  direct,
+  /// Jacobi-preconditioned BiCGSTAB, matrix-free (P_π is never stored), with iterative
+  /// refinement.
+  iterative
+};
+
 /// How `evaluate_policy` solves the linear system, and how accurately.
 struct EvaluationOptions {
   /// The linear solver.
-  enum class Method {
-    /// Direct for systems of at most 200 states, or of at most 5·10⁵ nonzeros when UMFPACK's
-    /// symbolic analysis predicts a cheap factorisation (at most about 2·10⁹ flops and 1 GB);
-    /// iterative otherwise (models too large to analyse, or whose sparsity pattern fills in, as
-    /// random graphs do: 10⁴ random states already cost 7·10¹⁰ flops to factorise).
-    automatic,
-    /// Sparse LU factorisation with UMFPACK (Eigen's `UmfPackLU`), plus iterative refinement.
-    direct,
-    /// Jacobi-preconditioned BiCGSTAB, matrix-free (P_π is never stored), with iterative
-    /// refinement.
-    iterative
-  };
-  /// The linear solver.
-  Method method = Method::automatic;
+  EvaluationMethod method = EvaluationMethod::automatic;
   /// Iterative method only: iterate until `error_bound` ≤ `tolerance` (the direct method is
   /// as accurate as double precision allows whatever this is).
   double tolerance = 1e-10;
@@ -44,8 +46,8 @@ struct EvaluationOptions {
 
 /// The value of a policy, with a certified bound on its error.
 struct Evaluation {
-  std::vector<double> value;  ///< v_π per state (0 in terminal states)
-  std::string method;         ///< "direct" or "iterative"
+  std::vector<double> value;                           ///< v_π per state (0 in terminal states)
+  EvaluationMethod method = EvaluationMethod::direct;  ///< the solver used: direct or iterative
   /// Guaranteed bound on max_s |value(s) − v_π(s)|, accounting for rounding: `residual` ×
   /// `inverse_norm` (the residual r_π − (I − γP_π)v bounds the error through
   /// ‖(I − γP_π)⁻¹‖∞, which equals the largest expected discounted number of steps before
@@ -73,10 +75,12 @@ Evaluation evaluate_policy(const Mdp& m, const StochasticPolicy& policy,
 /// Evaluates the policy of an already built system.
 Evaluation evaluate_policy(const PolicySystem& system, const EvaluationOptions& options = {});
 
-/// The name of a method: "automatic", "direct" or "iterative".
-std::string to_string(EvaluationOptions::Method method);
+/// The name of a method: "automatic", "direct" or "iterative" (the spelling of the CLI's
+/// `--evaluation` and of JSON output).
+std::string to_string(EvaluationMethod method);
 
-/// The method called `name` ("automatic", "direct", "iterative"); throws `InvalidArgument`.
-EvaluationOptions::Method parse_evaluation_method(std::string_view name);
+/// The method called `name` ("automatic" or "auto", "direct", "iterative"); throws
+/// `InvalidArgument` listing the accepted names.
+EvaluationMethod parse_evaluation_method(std::string_view name);
 
 }  // namespace mdp

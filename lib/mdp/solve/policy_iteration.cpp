@@ -69,7 +69,7 @@ Solution policy_iteration(const Mdp& m, const SolveOptions& options, const Polic
   const auto S = static_cast<std::size_t>(m.num_states());
   Stopwatch clock;
   Solution sol;
-  sol.method = "pi";
+  sol.method = SolveMethod::policy_iteration;
   Policy pi;
   if (initial) {
     validate_policy(m, *initial);
@@ -102,9 +102,7 @@ Solution policy_iteration(const Mdp& m, const SolveOptions& options, const Polic
     ev = evaluate_policy(m, pi, eo);
     // The policies of one model fill in alike: keep the linear solver the first automatic
     // choice made rather than paying for UMFPACK's symbolic analysis at every step.
-    if (eo.method == EvaluationOptions::Method::automatic)
-      eo.method = ev.method == "direct" ? EvaluationOptions::Method::direct
-                                        : EvaluationOptions::Method::iterative;
+    if (eo.method == EvaluationMethod::automatic) eo.method = ev.method;
     const std::vector<double>& v = ev.value;
     const double rho = backup_rounding(m, v);
     const double margin = 2.0 * rho + 2.0 * gamma * ev.error_bound;
@@ -163,12 +161,13 @@ Solution policy_iteration(const Mdp& m, const SolveOptions& options, const Polic
     rec.bound = bound;
     if (stable && !stop && bound > options.epsilon) {
       // An iterative evaluation can be made more accurate; a direct one cannot.
-      if (ev.method == "iterative" && eo.tolerance > floor) {
+      if (ev.method == EvaluationMethod::iterative && eo.tolerance > floor) {
         last_bound = 0.0;  // re-evaluate the same policy at the floor
         if (options.record_trace) sol.trace.push_back(rec);
         if (!capped) continue;
       }
-      if (ev.method == "iterative" && ev.error_bound <= eo.tolerance && floor > 1e-300) {
+      if (ev.method == EvaluationMethod::iterative && ev.error_bound <= eo.tolerance &&
+          floor > 1e-300) {
         floor = std::min(floor, ev.error_bound) / 100;
         last_bound = 0.0;
         if (options.record_trace) sol.trace.push_back(rec);
@@ -182,9 +181,11 @@ Solution policy_iteration(const Mdp& m, const SolveOptions& options, const Polic
     if (options.record_trace) sol.trace.push_back(rec);
     if (!stable && !stop)
       throw SolverError("policy iteration reached the iteration cap (" + std::to_string(n) +
-                        " improvement steps) with error bound " + sci(bound) + ", above epsilon " +
-                        sci(options.epsilon) + " (" + std::to_string(changes) +
-                        " states still changing); raise --max-iterations");
+                            " improvement steps) with error bound " + sci(bound) +
+                            ", above epsilon " + sci(options.epsilon) + " (" +
+                            std::to_string(changes) +
+                            " states still changing); raise max_iterations",
+                        {OptionField::max_iterations});
     sol.error_bound = bound;
     sol.iterations = n;
     sol.partial = !stable;

@@ -6,12 +6,31 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mdp/model/policy.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 
 namespace mdp {
+
+/// The exact solvers of `solve` (solver.hpp). Their short names ("vi", "gs", "pi", "mpi",
+/// "lp") are what `to_string` returns and `parse_solve_method` reads: the CLI's `--method`
+/// and the `"method"` of JSON output.
+enum class SolveMethod {
+  value_iteration,            ///< "vi": Jacobi value iteration (value_iteration.hpp)
+  gauss_seidel,               ///< "gs": Gauss–Seidel value iteration (gauss_seidel.hpp)
+  policy_iteration,           ///< "pi": Howard's policy iteration (policy_iteration.hpp)
+  modified_policy_iteration,  ///< "mpi": modified policy iteration
+  linear_programming          ///< "lp": linear programming with Clp (linear_programming.hpp)
+};
+
+/// The short name of `method`: "vi", "gs", "pi", "mpi" or "lp".
+std::string to_string(SolveMethod method);
+
+/// The method whose short name is `name` ("vi", "gs", "pi", "mpi", "lp"); throws
+/// `InvalidArgument` listing the accepted names.
+SolveMethod parse_solve_method(std::string_view name);
 
 /// One iteration of a solver, as recorded in the trace and passed to progress observers.
 struct IterationRecord {
@@ -43,7 +62,7 @@ struct SolveOptions {
   int mpi_sweeps = 10;
   /// The linear solver of policy evaluation (policy iteration, and the certification of
   /// discount-1 results).
-  EvaluationOptions::Method evaluation = EvaluationOptions::Method::automatic;
+  EvaluationMethod evaluation = EvaluationMethod::automatic;
   /// `solve` also fills `Solution::q` (one Q value per state–action row).
   bool compute_q = false;
 };
@@ -77,7 +96,7 @@ struct TotalRewardReport {
 
 /// The result of an exact solver. Values are in maximisation form (see `Mdp::to_user_value`).
 struct Solution {
-  std::string method;  ///< the solver's short name ("vi", "pi", ...)
+  SolveMethod method = SolveMethod::value_iteration;  ///< the solver that produced it
   /// V per state: the midpoint of the certified interval (vi, gs, mpi), or the exact value of
   /// the returned policy (pi, lp, and every method with discount 1).
   std::vector<double> value;
@@ -94,8 +113,9 @@ struct Solution {
   /// Policy-iteration steps spent certifying the result after the method itself finished
   /// (discount 1, and linear programming); they are counted in `iterations` too.
   std::int64_t polish_steps = 0;
-  /// The linear solver of the last policy evaluation ("direct" or "iterative"), if any.
-  std::string evaluation_method;
+  /// The linear solver of the last policy evaluation (direct or iterative); absent when the
+  /// method evaluated no policy exactly.
+  std::optional<EvaluationMethod> evaluation_method;
   std::optional<LpReport> lp;                     ///< linear programming only
   std::optional<TotalRewardReport> total_reward;  ///< discount 1 only
 };

@@ -1,9 +1,8 @@
 #pragma once
 /// @file
-/// One entry point for every exact solver: `solve(m, "pi", options)`.
+/// One entry point for every exact solver: `solve(m, SolveMethod::policy_iteration, options)`.
 
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "mdp/model/mdp.hpp"
@@ -12,7 +11,7 @@
 namespace mdp {
 
 // clang-format off
-/// Solves `m` exactly with `method`, one of `solver_methods()`:
+/// Solves `m` exactly with `method` (its short name in the first column):
 ///
 /// | method | algorithm                                                  | header                         |
 /// |--------|------------------------------------------------------------|--------------------------------|
@@ -25,15 +24,14 @@ namespace mdp {
 /// Discount-1 models go through `solve_total_reward` (ssp.hpp), transparently: zero-reward end
 /// components are collapsed, divergent or non-terminating models are refused with a
 /// `SolverError` naming a state, and the result is certified by exact policy evaluation.
-/// With `options.compute_q` the result also holds Q per row. Throws `InvalidArgument` for an
-/// unknown method.
+/// With `options.compute_q` the result also holds Q per row.
 // clang-format on
-Solution solve(const Mdp& m, std::string_view method, const SolveOptions& options = {});
+Solution solve(const Mdp& m, SolveMethod method, const SolveOptions& options = {});
 
-/// The method names `solve` accepts, in the order `mdplab solve --method all` runs them.
-std::vector<std::string> solver_methods();
+/// Every method of `solve`, in the table's order (the order a comparison of all runs them).
+std::vector<SolveMethod> solver_methods();
 
 /// A one-line description of `method` (for help texts).
-std::string describe_method(std::string_view method);
+std::string describe_method(SolveMethod method);
 
 }  // namespace mdp

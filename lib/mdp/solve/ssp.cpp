@@ -391,28 +391,29 @@ Phase iterate(const Mdp& r, const SolveOptions& o, const char* name, Solution& s
     if (rec.max_change <= o.epsilon) break;
     if (n >= o.max_iterations)
       throw SolverError(std::string(name) + " reached the iteration cap (" + std::to_string(n) +
-                        " iterations) with largest change " + num(rec.max_change) +
-                        " (discount 1: no bound is certified before convergence); raise "
-                        "--max-iterations");
+                            " iterations) with largest change " + num(rec.max_change) +
+                            " (discount 1: no bound is certified before convergence); raise "
+                            "max_iterations",
+                        {OptionField::max_iterations});
   }
   return ph;
 }
 
 }  // namespace
 
-Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOptions& options) {
+Solution solve_total_reward(const Mdp& m, SolveMethod method, const SolveOptions& options) {
   if (!(options.epsilon > 0.0)) throw InvalidArgument("epsilon must be positive");
   Stopwatch clock;
   const TotalRewardModel tm(m);
   const Mdp& r = tm.model();
   const auto S = static_cast<std::size_t>(r.num_states());
   Solution sol;
-  sol.method = std::string(method);
+  sol.method = method;
   Phase ph;
   std::optional<LpResult> lp;
-  if (method == "pi") {
+  if (method == SolveMethod::policy_iteration) {
     ph.policy = tm.proper();
-  } else if (method == "vi") {
+  } else if (method == SolveMethod::value_iteration) {
     ph = iterate(
         r, options, "value iteration", sol, clock,
         [&](std::vector<double>& v, std::vector<double>& w, Policy& g, double& lo, double& hi) {
@@ -426,11 +427,11 @@ Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOp
           v.swap(w);
           return c;
         });
-  } else if (method == "gs") {
+  } else if (method == SolveMethod::gauss_seidel) {
     ph = iterate(r, options, "Gauss-Seidel value iteration", sol, clock,
                  [&](std::vector<double>& v, std::vector<double>&, Policy& g, double& lo,
                      double& hi) { return gauss_seidel_sweep(r, v, g, lo, hi); });
-  } else if (method == "mpi") {
+  } else if (method == SolveMethod::modified_policy_iteration) {
     std::vector<double> u(S);
     ph = iterate(
         r, options, "modified policy iteration", sol, clock,
@@ -449,12 +450,10 @@ Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOp
           v.swap(w);
           return c;
         });
-  } else if (method == "lp") {
+  } else if (method == SolveMethod::linear_programming) {
     lp = solve_lp(r);
     ph.policy = lp->policy;
     ph.iterations = lp->report.simplex_iterations;
-  } else {
-    throw InvalidArgument("unknown method '" + std::string(method) + "'");
   }
 
   if (ph.stopped) {  // interrupted before certification: report what we have, unbounded
@@ -479,7 +478,7 @@ Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOp
     if (!ok[s]) candidate[s] = tm.proper()[s];
 
   SolveOptions po = options;
-  const std::int64_t offset = method == "pi" ? 0 : ph.iterations;
+  const std::int64_t offset = method == SolveMethod::policy_iteration ? 0 : ph.iterations;
   if (options.observer)
     po.observer = [&](const IterationRecord& rec) {
       IterationRecord shifted = rec;
@@ -495,7 +494,7 @@ Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOp
   sol.error_bound = ps.error_bound;
   sol.partial = ps.partial;
   sol.evaluation_method = ps.evaluation_method;
-  sol.polish_steps = method == "pi" ? 0 : ps.iterations;
+  sol.polish_steps = method == SolveMethod::policy_iteration ? 0 : ps.iterations;
   sol.iterations = offset + ps.iterations;
   for (IterationRecord rec : ps.trace) {
     rec.iteration += offset;

@@ -84,6 +84,6 @@ class TotalRewardModel {
 /// certification's steps are counted in `iterations` and `polish_steps`. `error_bound` is the
 /// evaluation's residual bound times the expected number of steps to termination, a bound on
 /// |value − v_π| for the returned policy π.
-Solution solve_total_reward(const Mdp& m, std::string_view method, const SolveOptions& options);
+Solution solve_total_reward(const Mdp& m, SolveMethod method, const SolveOptions& options);
 
 }  // namespace mdp

@@ -83,7 +83,7 @@ Solution value_iteration(const Mdp& m, const SolveOptions& options,
 
   Stopwatch clock;
   Solution sol;
-  sol.method = "vi";
+  sol.method = SolveMethod::value_iteration;
   std::vector<double> v = huge_page_vector(S, 0.0), next = huge_page_vector(S, 0.0);
   if (initial) {
     if (initial->size() != S)
@@ -141,8 +141,9 @@ Solution value_iteration(const Mdp& m, const SolveOptions& options,
                           "); use a larger epsilon");
       if (!done && !stop)
         throw SolverError("value iteration reached the iteration cap (" + std::to_string(n) +
-                          " sweeps) with error bound " + sci(bound) + ", above epsilon " +
-                          sci(options.epsilon) + "; raise --max-iterations or --epsilon");
+                              " sweeps) with error bound " + sci(bound) + ", above epsilon " +
+                              sci(options.epsilon) + "; raise max_iterations or epsilon",
+                          {OptionField::max_iterations, OptionField::epsilon});
       sol.policy = std::move(greedy);
       sol.iterations = n;
       sol.partial = stop && !done;
