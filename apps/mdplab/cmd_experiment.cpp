@@ -46,8 +46,10 @@ std::string verdict(const classic::Check& c) {
 nlohmann::json published_json(const classic::ExperimentInfo& e) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : e.published)
-    a.push_back(
-        {{"quantity", p.quantity}, {"value", p.value}, {"kind", p.kind}, {"source", p.source}});
+    a.push_back({{"quantity", p.quantity},
+                 {"value", p.value},
+                 {"kind", classic::to_string(p.kind)},
+                 {"source", p.source}});
   return a;
 }
 
@@ -284,12 +286,14 @@ void print_published(const classic::ExperimentInfo& e, Format format) {
     std::cout << "experiment,quantity,value,kind,source\n";
     for (const auto& p : e.published)
       std::cout << csv_field(e.name) << ',' << csv_field(p.quantity) << ',' << csv_field(p.value)
-                << ',' << csv_field(p.kind) << ',' << csv_field(p.source) << '\n';
+                << ',' << csv_field(classic::to_string(p.kind)) << ',' << csv_field(p.source)
+                << '\n';
     return;
   }
   std::cout << e.title << "\n" << e.source << "\n\n" << e.description << "\n\n";
   std::vector<std::vector<std::string>> rows{{"quantity", "published", "kind", "source"}};
-  for (const auto& p : e.published) rows.push_back({p.quantity, p.value, p.kind, p.source});
+  for (const auto& p : e.published)
+    rows.push_back({p.quantity, p.value, classic::to_string(p.kind), p.source});
   std::cout << table(rows);
 }
 
@@ -315,7 +319,7 @@ void run_experiment_command(const ExperimentArgs& a, const CLI::App& cmd) {
     if (!plot_file) throw mdp::InvalidArgument("cannot write the plot file '" + a.plot + "'");
   }
   classic::RunOptions o;
-  o.runs = a.runs;
+  if (a.runs > 0) o.runs = a.runs;  // --runs is checked positive; 0 is its "not given"
   o.seed = a.seed;
   o.threads = a.threads;
   Progress progress("experiment " + e.name);

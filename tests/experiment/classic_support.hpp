@@ -14,7 +14,7 @@ namespace mdptest {
 /// Run options with `n` runs (0: the experiment's default), a seed and a thread count.
 inline mdp::classic::RunOptions runs(int n, std::uint64_t seed = 0, int threads = 0) {
   mdp::classic::RunOptions o;
-  o.runs = n;
+  if (n != 0) o.runs = n;
   o.seed = seed;
   o.threads = threads;
   return o;

@@ -47,8 +47,8 @@ ExperimentInfo blackjack_info() {
   i.published = {{"π* (Figure 5.2)",
                   "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 "
                   "vs 2–6, 12 vs 4–6",
-                  "exact", "Figure 5.2, checked against the exact optimum"},
-                 {"Monte Carlo ES", "finds π*", "text", "Example 5.3"}};
+                  PublishedKind::exact, "Figure 5.2, checked against the exact optimum"},
+                 {"Monte Carlo ES", "finds π*", PublishedKind::text, "Example 5.3"}};
   i.run = [](const RunOptions& o) { return blackjack(o); };
   return i;
 }

@@ -25,7 +25,7 @@ ExperimentInfo cartpole_info() {
   i.default_runs = kDefaultRuns;
   i.typical_time = "about 1 s";
   i.published = {{"CartPole-v0 solved", "average return ≥ 195 over 100 consecutive episodes",
-                  "text", "Gymnasium's CartPole-v0 reward threshold"}};
+                  PublishedKind::text, "Gymnasium's CartPole-v0 reward threshold"}};
   i.run = [](const RunOptions& o) { return cartpole(o); };
   return i;
 }

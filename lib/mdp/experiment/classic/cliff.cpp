@@ -24,8 +24,12 @@ constexpr int kSmoothing = 10;   // episodes in the graph's moving average
 constexpr int kLevelFrom = 100;  // the settled level: the mean of episodes 101 … 500
 constexpr int kMaxPath = 100;    // a greedy path longer than this loops
 // Readings of the graph (its curves hover about these levels after the first ~50 episodes).
-constexpr double kSarsaLevel = -25.0, kSarsaReading = 5.0;
-constexpr double kQLevel = -50.0, kQReading = 8.0;
+const FigureReading kSarsaLevel{"Sarsa's sum of rewards per episode", -25.0, 5.0,
+                                "Example 6.6 graph"};
+const FigureReading kQLevel{"Q-learning's sum of rewards per episode", -50.0, 8.0,
+                            "Example 6.6 graph"};
+// The optimal path: along the edge of the cliff, −1 a move.
+constexpr int kOptimalMoves = 13;
 
 // The path the greedy policy (first maximising action) takes from the start on the
 // deterministic cliff model: its return and length (length kMaxPath + 1 if it loops).
@@ -55,7 +59,7 @@ ExperimentInfo cliff_info() {
   ExperimentInfo i;
   i.name = "cliff";
   i.title = "Sarsa versus Q-learning on the cliff walk";
-  i.source = "Example 6.6 (its graph; the brief's Figure 6.4)";
+  i.source = "Example 6.6 (its graph)";
   i.description =
       "The 4×12 cliff walk (−1 a move, −100 and back to the start for stepping into the cliff, "
       "γ = 1). Sarsa and Q-learning with ε-greedy ε = 0.1 and α = 0.5 for 500 episodes: the sum "
@@ -64,12 +68,13 @@ ExperimentInfo cliff_info() {
   i.default_runs = kDefaultRuns;
   i.typical_time = "about 0.1 s";
   i.published = {
-      {"Sarsa's sum of rewards per episode", "about −25", "reading", "Example 6.6 graph, ±5"},
-      {"Q-learning's sum of rewards per episode", "about −50", "reading", "Example 6.6 graph, ±8"},
-      {"online performance", "Sarsa better than Q-learning", "text", "Example 6.6"},
-      {"Q-learning's policy", "the optimal path along the edge of the cliff", "text",
+      as_published(kSarsaLevel),
+      as_published(kQLevel),
+      {"online performance", "Sarsa better than Q-learning", PublishedKind::text, "Example 6.6"},
+      {"Q-learning's policy", "the optimal path along the edge of the cliff", PublishedKind::text,
        "Example 6.6"},
-      {"Sarsa's policy", "the longer, safer path through the upper part", "text", "Example 6.6"}};
+      {"Sarsa's policy", "the longer, safer path through the upper part", PublishedKind::text,
+       "Example 6.6"}};
   i.run = [](const RunOptions& o) { return cliff(o); };
   return i;
 }
@@ -110,9 +115,10 @@ Result cliff(const RunOptions& options) {
     if (!m.is_terminal(s)) start_policy[s] = ref.optimal_rows[s].front();
   const Solution best_soft = policy_iteration(epsilon_soft_mdp(m, kEpsilon), {}, &start_policy);
 
-  res.checks.push_back(exact_check("optimal-return", "optimal return from S (π*)", -13.0,
-                                   ref.v[start], 1e-9 + ref.error_bound,
-                                   "13 moves along the edge of the cliff (Example 6.6)"));
+  res.checks.push_back(exact_check(
+      "optimal-return", "optimal return from S (π*)", -static_cast<double>(kOptimalMoves),
+      ref.v[start], 1e-9 + ref.error_bound,
+      std::to_string(kOptimalMoves) + " moves along the edge of the cliff (Example 6.6)"));
 
   const std::vector<std::string> names{"Sarsa", "Q-learning"};
   const std::vector<std::string> algos{"sarsa", "q-learning"};
@@ -169,27 +175,26 @@ Result cliff(const RunOptions& options) {
         sum += run.episode_return[static_cast<std::size_t>(e)];
       level[k].push_back(sum / (kEpisodes - kLevelFrom));
       const Path p = greedy_path(m, start, run.greedy);
-      optimal_paths[k] += p.length == 13 && p.ret == -13.0;
-      safe_paths[k] += p.length > 13 && p.length <= kMaxPath && p.ret > -100.0;
+      optimal_paths[k] += p.length == kOptimalMoves && p.ret == -kOptimalMoves;
+      safe_paths[k] += p.length > kOptimalMoves && p.length <= kMaxPath && p.ret > -100.0;
       if (i == 0) path0[k] = p;
     }
   }
   res.plots.push_back(std::move(plot));
 
   const double limits[2] = {best_soft.value[start], around_optimal.value[start]};
-  const double published[2] = {kSarsaLevel, kQLevel};
-  const double readings[2] = {kSarsaReading, kQReading};
+  const FigureReading* published[2] = {&kSarsaLevel, &kQLevel};
   for (std::size_t k = 0; k < results.size(); ++k) {
     const MeanEstimate est = estimate(level[k]);
     // The book does not say how many runs its curves average, so its own noise is taken as
     // that of a single run's 400-episode mean (book_runs = 1): the widest case.
-    res.checks.push_back(statistical_check(
-        std::string(k == 0 ? "sarsa" : "q-learning") + "-level",
-        names[k] + ": sum of rewards per episode, settled", published[k], readings[k],
-        "Example 6.6 graph (read ±" + format_number(readings[k]) +
-            "; book's runs unknown, taken "
-            "as 1)",
-        est, 1));
+    res.checks.push_back(statistical_check(std::string(k == 0 ? "sarsa" : "q-learning") + "-level",
+                                           names[k] + ": sum of rewards per episode, settled",
+                                           published[k]->value, published[k]->precision,
+                                           published[k]->source + " (read " +
+                                               precision_text(*published[k]) +
+                                               "; book's runs unknown, taken as 1)",
+                                           est, 1));
     levels.rows.push_back(
         {text_cell(names[k]),
          Cell{format_number(est.mean, 4) + " ± " + format_number(est.standard_error(), 2),
@@ -226,15 +231,16 @@ Result cliff(const RunOptions& options) {
                            "Example 6.6", "paired difference of the settled levels"));
     res.checks.push_back(claim_check(
         "q-learning-path", "Q-learning's greedy path", "the optimal path along the cliff",
-        std::to_string(optimal_paths[1]) + " of " + std::to_string(runs) +
-            " runs on the 13-move optimal path",
+        std::to_string(optimal_paths[1]) + " of " + std::to_string(runs) + " runs on the " +
+            std::to_string(kOptimalMoves) + "-move optimal path",
         2 * optimal_paths[1] > runs, "Example 6.6", "holds if most runs' greedy path is optimal"));
-    res.checks.push_back(
-        claim_check("sarsa-path", "Sarsa's greedy path", "longer and safer, through the upper part",
-                    std::to_string(safe_paths[0]) + " of " + std::to_string(runs) +
-                        " runs on a longer path that reaches the goal",
-                    2 * safe_paths[0] > runs, "Example 6.6",
-                    "holds if most runs' greedy path is longer than 13 moves and never falls"));
+    res.checks.push_back(claim_check("sarsa-path", "Sarsa's greedy path",
+                                     "longer and safer, through the upper part",
+                                     std::to_string(safe_paths[0]) + " of " + std::to_string(runs) +
+                                         " runs on a longer path that reaches the goal",
+                                     2 * safe_paths[0] > runs, "Example 6.6",
+                                     "holds if most runs' greedy path is longer than " +
+                                         std::to_string(kOptimalMoves) + " moves and never falls"));
 
     // Run 0's two greedy paths on the grid, as in the book's inset.
     const auto& grid = *cliff.grid;

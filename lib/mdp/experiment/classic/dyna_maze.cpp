@@ -40,10 +40,10 @@ ExperimentInfo dyna_maze_info() {
       "50 episodes: steps per episode, averaged over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 0.1 s";
-  i.published = {{"shortest path", "14 steps", "exact", "Figure 8.2's axis"},
-                 {"first episode", "about 1700 steps", "text", "Example 8.1"},
+  i.published = {{"shortest path", "14 steps", PublishedKind::exact, "Figure 8.2's axis"},
+                 {"first episode", "about 1700 steps", PublishedKind::text, "Example 8.1"},
                  {"episodes to ε-optimal performance", "about 25 (n = 0), 5 (n = 5), 3 (n = 50)",
-                  "text", "Example 8.1"}};
+                  PublishedKind::text, "Example 8.1"}};
   i.run = [](const RunOptions& o) { return dyna_maze(o); };
   return i;
 }

@@ -19,6 +19,24 @@ constexpr double kHeads = 0.4;
 constexpr double kTheta = 1e-12;  // value iteration stops when a sweep changes nothing by more
 const std::vector<int> kSweeps{1, 2, 3, 32};
 const std::vector<int> kCapitals{1, 10, 20, 25, 30, 40, 50, 60, 70, 75, 80, 90, 99};
+// Bold play's values (Dubins & Savage), the published V* at three capitals.
+constexpr double kV25 = kHeads * kHeads, kV50 = kHeads, kV75 = kHeads + (1 - kHeads) * kHeads;
+
+// The peaks of Figure 4.3's lower graph: the smallest optimal stake at three capitals.
+struct Peak {
+  int capital, stake;
+};
+constexpr Peak kPeaks[] = {{25, 25}, {50, 50}, {75, 25}};
+
+// "stake 25 at 25, 50 at 50, 25 at 75" (the published list) or "stakes 25, 50, 25" (a check).
+std::string peaks_text(bool with_capitals) {
+  std::string text;
+  for (const Peak& p : kPeaks) {
+    text += text.empty() ? (with_capitals ? "stake " : "stakes ") : ", ";
+    text += std::to_string(p.stake) + (with_capitals ? " at " + std::to_string(p.capital) : "");
+  }
+  return text;
+}
 
 }  // namespace
 
@@ -34,12 +52,14 @@ ExperimentInfo gambler_info() {
       "policy (the smallest optimal stake, as the figure plots it).";
   i.default_runs = 0;
   i.typical_time = "instant";
-  i.published = {{"V*(25), V*(50), V*(75)", "0.16, 0.4, 0.64", "exact",
-                  "bold play: V(50) = p_h, V(25) = p_h², V(75) = p_h + (1 − p_h)p_h"},
-                 {"final policy", "optimal; bold play among the optimal stakes", "text",
-                  "Example 4.3 (Dubins & Savage)"},
-                 {"final policy's peaks", "stake 25 at 25, 50 at 50, 25 at 75", "reading",
-                  "Figure 4.3 (lower graph)"}};
+  i.published = {
+      {"V*(25), V*(50), V*(75)",
+       format_number(kV25) + ", " + format_number(kV50) + ", " + format_number(kV75),
+       PublishedKind::exact, "bold play: V(50) = p_h, V(25) = p_h², V(75) = p_h + (1 − p_h)p_h"},
+      {"final policy", "optimal; bold play among the optimal stakes", PublishedKind::text,
+       "Example 4.3 (Dubins & Savage)"},
+      {"final policy's peaks", peaks_text(true), PublishedKind::reading,
+       "Figure 4.3 (lower graph)"}};
   i.run = [](const RunOptions& o) { return gambler(o); };
   return i;
 }
@@ -76,7 +96,7 @@ Result gambler(const RunOptions& options) {
   // The exact solution, its optimal stakes, and bold play.
   SolveOptions so;
   so.epsilon = 1e-12;
-  const Solution exact = solve(m, "pi", so);
+  const Solution exact = solve(m, SolveMethod::policy_iteration, so);
   const auto optimal =
       optimal_actions(m, exact.value, optimal_action_tolerance(exact.value, exact.error_bound));
   auto stake_of = [&](RowIndex k) { return std::stoi(m.row_action_name(k).substr(5)); };
@@ -96,13 +116,12 @@ Result gambler(const RunOptions& options) {
         std::find(optimal[st].begin(), optimal[st].end(), bold[st]) != optimal[st].end();
   }
   const double tol = 1e-9;
-  res.checks.push_back(exact_check("v-25", "V*(25) after value iteration", kHeads * kHeads,
-                                   v[capital(25)], tol, "bold play: p_h²"));
-  res.checks.push_back(exact_check("v-50", "V*(50) after value iteration", kHeads, v[capital(50)],
+  res.checks.push_back(exact_check("v-25", "V*(25) after value iteration", kV25, v[capital(25)],
+                                   tol, "bold play: p_h²"));
+  res.checks.push_back(exact_check("v-50", "V*(50) after value iteration", kV50, v[capital(50)],
                                    tol, "bold play: p_h"));
-  res.checks.push_back(exact_check("v-75", "V*(75) after value iteration",
-                                   kHeads + (1 - kHeads) * kHeads, v[capital(75)], tol,
-                                   "bold play: p_h + (1 − p_h)p_h"));
+  res.checks.push_back(exact_check("v-75", "V*(75) after value iteration", kV75, v[capital(75)],
+                                   tol, "bold play: p_h + (1 − p_h)p_h"));
   res.checks.push_back(exact_check("vi-vs-exact", "value iteration vs policy iteration (max |Δ|)",
                                    0.0, vi_dev, tol + exact.error_bound, "solver suite (certified)",
                                    2));
@@ -118,12 +137,16 @@ Result gambler(const RunOptions& options) {
     for (RowIndex k : optimal[capital(s)]) best = std::min(best, stake_of(k));
     return best;
   };
-  const bool peaks = smallest(25) == 25 && smallest(50) == 50 && smallest(75) == 25;
-  res.checks.push_back(
-      claim_check("policy-peaks", "final policy at capitals 25, 50, 75", "stakes 25, 50, 25",
-                  "stakes " + std::to_string(smallest(25)) + ", " + std::to_string(smallest(50)) +
-                      ", " + std::to_string(smallest(75)),
-                  peaks, "Figure 4.3 (lower graph)", "the smallest optimal stake"));
+  bool peaks = true;
+  std::string capitals, measured;
+  for (const Peak& p : kPeaks) {
+    peaks = peaks && smallest(p.capital) == p.stake;
+    capitals += (capitals.empty() ? "" : ", ") + std::to_string(p.capital);
+    measured += (measured.empty() ? "stakes " : ", ") + std::to_string(smallest(p.capital));
+  }
+  res.checks.push_back(claim_check("policy-peaks", "final policy at capitals " + capitals,
+                                   peaks_text(false), measured, peaks, "Figure 4.3 (lower graph)",
+                                   "the smallest optimal stake"));
   res.checks.push_back(info_row("sweeps", "in-place sweeps until no change exceeds 1e-12", "",
                                 std::to_string(converged), "",
                                 "the book shows sweep 32 as nearly final"));

@@ -17,9 +17,17 @@ constexpr double kAlpha = 0.1;
 constexpr double kEpsilon = 0.1;
 constexpr double kOptimal = kEpsilon / 2;  // ε-greedy with "right" greedy goes left ε/2 of the time
 // Readings of Figure 6.5.
-constexpr double kQPeak = 0.70, kQPeakReading = 0.08;
-constexpr double kQEnd = 0.10, kQEndReading = 0.05;
-constexpr double kDoubleEnd = 0.05, kDoubleEndReading = 0.03;
+const FigureReading kQPeak{"Q-learning's peak", 0.70, 0.08, "Figure 6.5", true};
+const FigureReading kQEnd{"Q-learning at episode 300", 0.10, 0.05, "Figure 6.5", true};
+const FigureReading kDoubleEnd{"Double Q-learning at episode 300", 0.05, 0.03, "Figure 6.5", true};
+
+// A statistical check of a reading of Figure 6.5 (made from the book's 10 000 runs).
+Check reading_check(std::string id, std::string quantity, const FigureReading& reading,
+                    const MeanEstimate& measured) {
+  return statistical_check(std::move(id), std::move(quantity), reading.value, reading.precision,
+                           reading.source + " (read " + precision_text(reading) + ")", measured,
+                           kBookRuns);
+}
 const std::vector<int> kTableEpisodes{1, 2, 5, 10, 20, 50, 100, 200, 300};
 const std::vector<int> kSensitivityActions{1, 2, 5, 20};
 constexpr int kSensitivityRuns = 2000;
@@ -39,14 +47,16 @@ ExperimentInfo max_bias_info() {
   i.default_runs = kBookRuns;
   i.typical_time = "about 0.3 s";
   i.published = {
-      {"left in episode 1 (both methods)", "50%", "exact", "all Q = 0, random ties"},
-      {"left under the optimal ε-greedy policy", "5%", "exact", "ε/2, Figure 6.5"},
-      {"Q-learning's peak", "about 70%", "reading", "Figure 6.5, ±8%"},
-      {"Q-learning at episode 300", "about 10%", "reading", "Figure 6.5, ±5%"},
-      {"Double Q-learning at episode 300", "about 5%", "reading", "Figure 6.5, ±3%"},
-      {"Q-learning early on", "left much more often than right", "text", "Figure 6.5 caption"},
-      {"Q-learning", "always significantly above 5%", "text", "Figure 6.5 caption"},
-      {"Double Q-learning", "essentially unaffected by the bias", "text", "Figure 6.5 caption"}};
+      {"left in episode 1 (both methods)", "50%", PublishedKind::exact, "all Q = 0, random ties"},
+      {"left under the optimal ε-greedy policy", "5%", PublishedKind::exact, "ε/2, Figure 6.5"},
+      as_published(kQPeak),
+      as_published(kQEnd),
+      as_published(kDoubleEnd),
+      {"Q-learning early on", "left much more often than right", PublishedKind::text,
+       "Figure 6.5 caption"},
+      {"Q-learning", "always significantly above 5%", PublishedKind::text, "Figure 6.5 caption"},
+      {"Double Q-learning", "essentially unaffected by the bias", PublishedKind::text,
+       "Figure 6.5 caption"}};
   i.run = [](const RunOptions& o) { return max_bias(o); };
   return i;
 }
@@ -151,10 +161,9 @@ Result max_bias(const RunOptions& options) {
     for (int e = 2; e <= kEpisodes; ++e)
       if (left[0][static_cast<std::size_t>(e - 1)] > left[0][static_cast<std::size_t>(peak - 1)])
         peak = e;
-    Check c =
-        statistical_check("q-peak", "Q-learning: peak (at episode " + std::to_string(peak) + ")",
-                          kQPeak, kQPeakReading, "Figure 6.5 (read ±8%)", p_at(0, peak), kBookRuns);
-    res.checks.push_back(std::move(c));
+    res.checks.push_back(reading_check("q-peak",
+                                       "Q-learning: peak (at episode " + std::to_string(peak) + ")",
+                                       kQPeak, p_at(0, peak)));
     const MeanEstimate pk = p_at(0, peak);
     res.checks.push_back(significance_claim(
         "q-prefers-left", "Q-learning: left more often than right early on",
@@ -162,9 +171,8 @@ Result max_bias(const RunOptions& options) {
         format_fixed(100 * pk.mean, 1) + "% left at episode " + std::to_string(peak),
         (pk.mean - 0.5) / std::max(pk.standard_error(), 1e-300), "Figure 6.5 caption",
         "the peak's excess over 50%"));
-    res.checks.push_back(statistical_check("q-episode-300", "Q-learning: left in episode 300",
-                                           kQEnd, kQEndReading, "Figure 6.5 (read ±5%)",
-                                           p_at(0, kEpisodes), kBookRuns));
+    res.checks.push_back(reading_check("q-episode-300", "Q-learning: left in episode 300", kQEnd,
+                                       p_at(0, kEpisodes)));
     // "Always takes it significantly more often than the 5% minimum": the smallest margin over
     // the 300 episodes, in standard errors.
     double worst = std::numeric_limits<double>::infinity();
@@ -182,9 +190,9 @@ Result max_bias(const RunOptions& options) {
         worst, "Figure 6.5 caption", "the smallest margin over the 300 episodes"));
   }
   if (left.size() == 2) {
-    res.checks.push_back(statistical_check(
-        "double-q-episode-300", "Double Q-learning: left in episode 300", kDoubleEnd,
-        kDoubleEndReading, "Figure 6.5 (read ±3%)", p_at(1, kEpisodes), kBookRuns));
+    res.checks.push_back(reading_check("double-q-episode-300",
+                                       "Double Q-learning: left in episode 300", kDoubleEnd,
+                                       p_at(1, kEpisodes)));
     // "Essentially unaffected by maximization bias": it never prefers left more than the coin
     // of the first episode does.
     double worst = -std::numeric_limits<double>::infinity();

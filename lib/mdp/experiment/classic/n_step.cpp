@@ -28,9 +28,10 @@ ExperimentInfo n_step_info() {
   i.default_runs = kBookRuns;
   i.typical_time = "about 2 s";
   i.published = {
-      {"error at α = 0 (every n)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
-      {"which n", "intermediate n perform best", "text", "§7.1"},
-      {"lowest error of the figure", "about 0.26, at n = 4 or 8", "reading", "Figure 7.2, ±0.02"}};
+      {"error at α = 0 (every n)", "√0.3 = 0.5477", PublishedKind::exact, "V = 0 vs −0.9 … 0.9"},
+      {"which n", "intermediate n perform best", PublishedKind::text, "§7.1"},
+      {"lowest error of the figure", "about 0.26, at n = 4 or 8", PublishedKind::reading,
+       "Figure 7.2, ±0.02"}};
   i.run = [](const RunOptions& o) { return n_step(o); };
   return i;
 }

@@ -62,10 +62,11 @@ ExperimentInfo policy_evaluation_info() {
       "1, 2, 3, 10 sweeps and at convergence, and the greedy policy with respect to each.";
   i.default_runs = 0;
   i.typical_time = "instant";
-  i.published = {{"values after k = 1, 2, 3, 10 sweeps and at convergence", "Figure 4.1's tables",
-                  "exact", "printed to one decimal (±0.05)"},
-                 {"converged values", "−14, −20, −22, −18", "exact", "Figure 4.1, k = ∞"},
-                 {"greedy policies", "optimal from the third sweep on", "text", "Example 4.1"}};
+  i.published = {
+      {"values after k = 1, 2, 3, 10 sweeps and at convergence", "Figure 4.1's tables",
+       PublishedKind::exact, "printed to one decimal (±0.05)"},
+      {"converged values", "−14, −20, −22, −18", PublishedKind::exact, "Figure 4.1, k = ∞"},
+      {"greedy policies", "optimal from the third sweep on", PublishedKind::text, "Example 4.1"}};
   i.run = [](const RunOptions& o) { return policy_evaluation(o); };
   return i;
 }

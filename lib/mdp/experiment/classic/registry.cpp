@@ -33,6 +33,32 @@ std::vector<ExperimentInfo>& registry() {
 
 }  // namespace
 
+std::string to_string(PublishedKind kind) {
+  switch (kind) {
+    case PublishedKind::exact:
+      return "exact";
+    case PublishedKind::text:
+      return "text";
+    case PublishedKind::reading:
+      return "reading";
+  }
+  return "?";
+}
+
+std::string precision_text(const FigureReading& reading) {
+  const double scale = reading.percent ? 100.0 : 1.0;
+  return "±" + format_number(scale * reading.precision) + (reading.percent ? "%" : "");
+}
+
+PublishedValue as_published(const FigureReading& reading) {
+  const double scale = reading.percent ? 100.0 : 1.0;
+  // The book's typography: a true minus sign.
+  std::string value = format_number(scale * reading.value) + (reading.percent ? "%" : "");
+  if (value.front() == '-') value.replace(0, 1, "−");
+  return {reading.quantity, "about " + value, PublishedKind::reading,
+          reading.source + ", " + precision_text(reading)};
+}
+
 const std::vector<ExperimentInfo>& classic_experiments() {
   return registry();
 }
@@ -42,8 +68,7 @@ const ExperimentInfo& find_classic_experiment(std::string_view name) {
     if (e.name == name) return e;
   std::string known;
   for (const auto& e : registry()) known += (known.empty() ? "" : ", ") + e.name;
-  throw InvalidArgument("unknown experiment '" + std::string(name) + "' (known: " + known +
-                        "; see mdplab experiment --list)");
+  throw InvalidArgument("unknown experiment '" + std::string(name) + "' (known: " + known + ")");
 }
 
 void register_classic_experiment(ExperimentInfo info) {
@@ -56,16 +81,16 @@ void register_classic_experiment(ExperimentInfo info) {
 }
 
 int resolve_runs(const RunOptions& options, int default_runs, std::string_view name) {
-  if (options.runs < 0)
-    throw InvalidArgument("the number of runs must be positive, got " +
-                          std::to_string(options.runs));
-  if (default_runs == 0) {
-    if (options.runs > 0)
-      throw InvalidArgument("experiment '" + std::string(name) +
-                            "' is exact dynamic programming: it has no runs (drop --runs)");
-    return 0;
-  }
-  return options.runs > 0 ? options.runs : default_runs;
+  if (!options.runs) return default_runs;
+  if (*options.runs < 1)
+    throw InvalidArgument(
+        "the number of runs must be positive, got " + std::to_string(*options.runs),
+        {OptionField::runs});
+  if (default_runs == 0)
+    throw InvalidArgument("experiment '" + std::string(name) +
+                              "' is exact dynamic programming: it has no runs (leave runs unset)",
+                          {OptionField::runs});
+  return *options.runs;
 }
 
 Result start_result(const ExperimentInfo& info, std::string source, int runs, std::uint64_t seed) {

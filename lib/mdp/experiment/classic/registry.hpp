@@ -15,13 +15,40 @@
 
 namespace mdp::classic {
 
+/// Where a published reference comes from.
+enum class PublishedKind {
+  exact,   ///< printed by the book, or in closed form from its setting
+  text,    ///< a statement of the book's text
+  reading  ///< read off one of its figures, to a stated precision
+};
+
+/// The name of a kind: "exact", "text" or "reading".
+std::string to_string(PublishedKind kind);
+
+/// A number read off one of the book's figures, stated once: the experiment's published list
+/// (`as_published`) and the statistical check that judges it both read this record.
+struct FigureReading {
+  std::string quantity;    ///< what it is ("Sarsa's sum of rewards per episode")
+  double value = 0.0;      ///< the reading ("−25")
+  double precision = 0.0;  ///< how far off the reading may be (± this)
+  std::string source;      ///< the figure ("Example 6.6 graph")
+  bool percent = false;    ///< a fraction the figure shows in percent (shown as "70%")
+};
+
+/// The precision of a reading as text: "±5", or "±8%" for a percentage.
+std::string precision_text(const FigureReading& reading);
+
 /// One published reference number, as listed without running the experiment.
 struct PublishedValue {
-  std::string quantity;  ///< what it is ("Sarsa's sum of rewards per episode")
-  std::string value;     ///< the number or statement ("about −25", "0.16")
-  std::string kind;      ///< "exact", "text" (a statement of the book) or "reading" (of a figure)
-  std::string source;    ///< where, with the reading precision ("Example 6.6 graph, ±5")
+  std::string quantity;                       ///< what it is ("Sarsa's sum of rewards per episode")
+  std::string value;                          ///< the number or statement ("about −25", "0.16")
+  PublishedKind kind = PublishedKind::exact;  ///< where it comes from
+  std::string source;  ///< where, with the reading precision ("Example 6.6 graph, ±5")
 };
+
+/// The published-list entry of a reading: "about −25" (or "about 70%"), source
+/// "Example 6.6 graph, ±5".
+PublishedValue as_published(const FigureReading& reading);
 
 /// A named experiment.
 struct ExperimentInfo {
@@ -54,8 +81,9 @@ const ExperimentInfo& find_classic_experiment(std::string_view name);
 /// `InvalidArgument` if the name is taken or empty, or it has no run function.
 void register_classic_experiment(ExperimentInfo info);
 
-/// Checks the run count of `options` and returns the one to use (`default_runs` when 0).
-/// Throws `InvalidArgument` when it is negative, or positive for an experiment without runs.
+/// Checks the run count of `options` and returns the one to use (`default_runs` when absent).
+/// Throws `InvalidArgument` when it is below 1, or given for an experiment without runs
+/// (`default_runs` = 0).
 int resolve_runs(const RunOptions& options, int default_runs, std::string_view name);
 
 }  // namespace mdp::classic

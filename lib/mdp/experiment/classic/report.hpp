@@ -176,10 +176,11 @@ struct Result {
   const Plot* find_plot(std::string_view id) const;
 };
 
-/// How to run an experiment.
+/// How to run an experiment. An absent optional means "the experiment's default".
 struct RunOptions {
-  /// Independent runs per configuration; 0 = the experiment's default (the book's count).
-  int runs = 0;
+  /// Independent runs per configuration (at least 1); absent: the experiment's default (the
+  /// book's count). Exact dynamic-programming experiments have no runs and refuse it.
+  std::optional<int> runs;
   /// The experiment's seed: run i of every configuration draws from `Rng(seed, i)` (common
   /// random numbers across configurations, as the book's Dyna experiment holds its seed).
   std::uint64_t seed = 0;

@@ -51,13 +51,14 @@ ExperimentInfo td_lambda_info() {
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 3 s";
-  i.published = {{"error at α = 0 (every λ)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
-                 {"offline λ-return vs n-step TD", "slightly better at the best α and λ", "text",
-                  "Figure 12.3 caption"},
-                 {"TD(λ) vs offline λ-return", "virtually identical at low α, worse at high α",
-                  "text", "Figure 12.6 caption"},
-                 {"lowest error of the offline λ-return", "about 0.25, at λ 0.8–0.95", "reading",
-                  "Figure 12.3, ±0.02"}};
+  i.published = {
+      {"error at α = 0 (every λ)", "√0.3 = 0.5477", PublishedKind::exact, "V = 0 vs −0.9 … 0.9"},
+      {"offline λ-return vs n-step TD", "slightly better at the best α and λ", PublishedKind::text,
+       "Figure 12.3 caption"},
+      {"TD(λ) vs offline λ-return", "virtually identical at low α, worse at high α",
+       PublishedKind::text, "Figure 12.6 caption"},
+      {"lowest error of the offline λ-return", "about 0.25, at λ 0.8–0.95", PublishedKind::reading,
+       "Figure 12.3, ±0.02"}};
   i.run = [](const RunOptions& o) { return td_lambda(o); };
   return i;
 }

@@ -35,7 +35,7 @@ ExperimentInfo td_vs_mc_info() {
   ExperimentInfo i;
   i.name = "td-vs-mc";
   i.title = "TD(0) versus constant-α Monte Carlo on the random walk";
-  i.source = "Example 6.2 (its two graphs; the brief's Figure 6.2)";
+  i.source = "Example 6.2 (its two graphs)";
   i.description =
       "The 5-state random walk A–E (start C, +1 on the right end, γ = 1). TD(0) with α = 0.05, "
       "0.1, 0.15 and constant-α every-visit Monte Carlo (eq. 6.1) with α = 0.01 … 0.04 learn "
@@ -45,12 +45,14 @@ ExperimentInfo td_vs_mc_info() {
   i.default_runs = kBookRuns;
   i.typical_time = "under 0.1 s";
   i.published = {
-      {"RMS error before learning", "√(1/18) = 0.2357", "exact", "V = 0.5 vs 1/6 … 5/6"},
-      {"estimates changed by the first episode", "one, by 0.05 (V(A) → 0.45)", "exact",
+      {"RMS error before learning", "√(1/18) = 0.2357", PublishedKind::exact,
+       "V = 0.5 vs 1/6 … 5/6"},
+      {"estimates changed by the first episode", "one, by 0.05 (V(A) → 0.45)", PublishedKind::exact,
        "Exercise 6.3"},
-      {"TD vs MC", "TD consistently better", "text", "Example 6.2"},
-      {"TD α = 0.15", "error goes down, then up again", "text", "Exercise 6.5"},
-      {"estimates after 100 episodes", "close to the true values 1/6 … 5/6", "text", "left graph"}};
+      {"TD vs MC", "TD consistently better", PublishedKind::text, "Example 6.2"},
+      {"TD α = 0.15", "error goes down, then up again", PublishedKind::text, "Exercise 6.5"},
+      {"estimates after 100 episodes", "close to the true values 1/6 … 5/6", PublishedKind::text,
+       "left graph"}};
   i.run = [](const RunOptions& o) { return td_vs_mc(o); };
   return i;
 }
