@@ -7,9 +7,9 @@
 //   draws/step     random numbers a step actually consumed, counted exactly (see below);
 //   rng_draws/s    mdp::Rng's raw rate, timed inside the same benchmark;
 //   rng_bound      the step rate the generator alone would allow: rng_draws/s ÷ draws/step;
-//   of_rng_bound   steps/s ÷ rng_bound (issue 8's target on random 10⁵: at least 0.25);
-//   dram_ns        the latency of one dependent load through 256 MB, timed in the same benchmark;
-//   step_in_dram_latencies  ns/step ÷ dram_ns: how many DRAM round trips a step costs.
+//   of_rng_bound   steps/s ÷ rng_bound (the target on random 10⁵, docs/performance.md: at least
+//   0.25); dram_ns        the latency of one dependent load through 256 MB, timed in the same
+//   benchmark; step_in_dram_latencies  ns/step ÷ dram_ns: how many DRAM round trips a step costs.
 
 #include <benchmark/benchmark.h>
 

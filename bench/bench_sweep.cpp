@@ -14,7 +14,8 @@
 // the per-iteration ratios probe time / sweep time (adjacent pairs see the same machine load).
 //
 // Counters: nonzeros/s, sweep_GB/s (streamed_bytes per sweep second), probe_GB/s, of_probe
-// (issue 8's target is ≥ 0.5 for Jacobi on 10⁶ states with 2 threads), threads.
+// (the target of docs/performance.md is ≥ 0.5 for Jacobi on 10⁶ states with 2 threads),
+// threads.
 //
 //   build/release/bench/mdplab_bench --benchmark_filter=Sweep
 //
@@ -44,7 +45,7 @@
 
 namespace {
 
-// The benchmark family's model: `random` with 4 actions and 8 successors per row (issue 8).
+// The benchmark family's model: `random` with 4 actions and 8 successors per row.
 const mdp::Mdp& random_model(long long states) {
   static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
   auto& slot = cache[states];

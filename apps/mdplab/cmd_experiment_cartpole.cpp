@@ -2,8 +2,8 @@
 // zero vs optimistic initial values. The experiment itself is the library function
 // mdp::problems::run_cartpole_experiment; this file only parses flags and prints.
 //
-// `mdplab experiment` is the named-experiment command of issue 6; until that lands this file
-// creates it, and it adds `cartpole` to whichever file creates it first.
+// `mdplab experiment` (cmd_experiment.cpp) runs the named experiments; this file adds
+// `cartpole` to it, creating the command when it is registered first.
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The fourth section of `mdplab tour`: the pendulum on a cart (issue 7), where there is no P to
+// The fourth section of `mdplab tour`: the pendulum on a cart, where there is no P to
 // read, only a simulator. Tabular models are learned from the simulator with N samples per
 // (cell, force), each solved exactly and its greedy policy flown on the true noisy simulator,
 // beside Watkins's Q(λ) trained on the simulator directly — all through

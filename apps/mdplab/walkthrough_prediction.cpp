@@ -23,8 +23,8 @@ struct PredictionArgs {
   NarrationOptions out;
 };
 
-// The default experience: the book-style episode of the issue, and a second one that never
-// visits A (so the narration shows a state left out of an episode).
+// The default experience: an episode in the style of the book's examples, and a second one that
+// never visits A (so the narration shows a state left out of an episode).
 const std::vector<std::string> kDefaultEpisodes{"A,-2,B,+3,A,-2,B,+3,A,-2", "B,+1,C,+2"};
 const std::vector<std::string> kDefaultTransitions{"A,+3,A", "A,-2,B", "B,+1,terminal"};
 

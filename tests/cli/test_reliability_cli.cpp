@@ -1,4 +1,4 @@
-// Interrupts and determinism (issue 9): Ctrl-C stops a long run promptly with the best result so
+// Interrupts and determinism: Ctrl-C stops a long run promptly with the best result so
 // far marked partial and exit code 130; the same command and seed give the same JSON whatever
 // the number of threads, and across repeated runs.
 

@@ -1,5 +1,5 @@
 // mdplab walkthrough: the numbers of each narration, read from its JSON and compared with
-// hand computations (the issue's worked examples).
+// hand computations (worked examples done on paper).
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -145,7 +145,7 @@ TEST_CASE("walkthrough policy-iteration solves the first 2x2 system as by hand",
   CHECK(j["result"]["policy"]["low"] == "recharge");
 }
 
-TEST_CASE("walkthrough monte-carlo gives the issue's first-visit and every-visit numbers",
+TEST_CASE("walkthrough monte-carlo gives the hand-computed first-visit and every-visit numbers",
           "[cli][walkthrough]") {
   const auto j = run_json({"monte-carlo", "A,-2,B,+3,A,-2,B,+3,A,-2"});
   // γ = 1: G_0..G_4 = 0, 2, −1, 1, −2 (A B A B A).
@@ -202,7 +202,7 @@ TEST_CASE("walkthrough monte-carlo leaves a state out of an episode that never v
   CHECK(r["every_visit"]["V"]["A"].get<double>() == Approx((-0.75 - 1.0 - 2.0) / 3.0));
 }
 
-TEST_CASE("walkthrough td0 prints the issue's three updates", "[cli][walkthrough]") {
+TEST_CASE("walkthrough td0 prints the three hand-computed updates", "[cli][walkthrough]") {
   // A→A (+3), A→B (−2), B→terminal (+1), α = 0.5, γ = 1, from zero:
   // V(A) = 0 + 0.5·(3 + 0 − 0) = 1.5; V(A) = 1.5 + 0.5·(−2 + 0 − 1.5) = −0.25;
   // V(B) = 0 + 0.5·(1 + 0 − 0) = 0.5.

@@ -1,4 +1,5 @@
-// The pendulum as an Environment, and Q(λ) trained on it (the model-free side of issue 7).
+// The pendulum as an Environment, and Q(λ) trained on it (the model-free side of the pendulum
+// study).
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
-// The pendulum from a learned model, flown on the true noisy simulator (issue 7, "What it must
-// show"), and system identification of its plant.
+// The pendulum from a learned model, flown on the true noisy simulator, and system
+// identification of its plant.
 //
 // These are statistical tests with fixed seeds. Each success rate is a fraction of 100
 // independent noisy flights; the prototype of the notes (§5) reached 100/100 in every

@@ -11,7 +11,7 @@
 
 using namespace mdp;
 
-TEST_CASE("the registry lists the issue's problems", "[problems][registry]") {
+TEST_CASE("the registry lists the problem library", "[problems][registry]") {
   std::set<std::string> names;
   for (const auto& p : problems::list_problems()) {
     names.insert(p.name);
