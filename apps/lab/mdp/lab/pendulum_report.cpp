@@ -109,7 +109,7 @@ nlohmann::json pendulum_result_json(const PendulumStudyResult& r) {
   j["transitions_sampled"] = mb.transitions_sampled;
   j["model_transitions"] = mb.model_transitions;
   j["sample_seconds"] = mb.sample_seconds;
-  j["method"] = mb.solution.method;
+  j["method"] = mdp::to_string(mb.solution.method);
   j["iterations"] = mb.solution.iterations;
   j["solve_seconds"] = mb.solution.seconds;
   j["error_bound"] = mb.solution.error_bound;
@@ -251,7 +251,7 @@ std::string pendulum_result_text(const PendulumStudyResult& r, const PendulumStu
   out << fmt::format(
       "solve    {}: {} iterations in {:.3f} s, every value within {} of the model's optimum "
       "(gamma {})\n",
-      mb.solution.method, mb.solution.iterations, mb.solution.seconds,
+      mdp::to_string(mb.solution.method), mb.solution.iterations, mb.solution.seconds,
       num(mb.solution.error_bound, 2), num(r.task.gamma));
   const auto& f = mb.flight;
   if (f.flights == 0) {
@@ -289,7 +289,7 @@ std::string pendulum_result_text(const PendulumStudyResult& r, const PendulumStu
     rows.push_back({"approach", "simulator transitions", "episodes", "states", "nonzeros",
                     "solve s", "iterations", fmt::format("up {} s", num(flight_seconds)),
                     "mean |theta|"});
-    rows.push_back({"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
+    rows.push_back({"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled), "0",
                     std::to_string(mb.states), std::to_string(mb.nonzeros),
                     fmt::format("{:.3f}", mb.solution.seconds),
                     std::to_string(mb.solution.iterations), pct(f.success_rate),
@@ -321,7 +321,7 @@ std::string pendulum_result_text(const PendulumStudyResult& r, const PendulumStu
                     "solve s", "iterations", "reached upright", "median time to upright",
                     "reward per step"});
     rows.push_back(
-        {"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
+        {"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled), "0",
          std::to_string(mb.states), std::to_string(mb.nonzeros),
          fmt::format("{:.3f}", mb.solution.seconds), std::to_string(mb.solution.iterations),
          fmt::format("{}/{}", f.reached_upright, f.flights), seconds_text(f.median_time_to_upright),
