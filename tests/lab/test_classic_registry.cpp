@@ -63,7 +63,7 @@ TEST_CASE("statistical verdicts combine both sides' standard errors and the read
           "[experiment][classic]") {
   // 100 runs with spread 0.1 against a figure of 100 runs: SE of the difference
   // 0.1·√(1/100 + 1/100) = 0.01414, tolerance 3·0.01414 + 0.02 = 0.0624.
-  classic::MeanEstimate m{0.30, 0.1, 100};
+  mdp::Summary m{0.30, 0.1, 0.0, 100};  // mean, stddev, ci95 (unused here), n
   const auto in = classic::statistical_check("a", "a", 0.30 + 0.062, 0.02, "", m, 100);
   CHECK(in.tolerance == Approx(3 * 0.1 * std::sqrt(0.02) + 0.02));
   CHECK(*in.pass);

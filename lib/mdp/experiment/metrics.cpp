@@ -120,6 +120,10 @@ double student_t95(std::size_t dof) noexcept {
          (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * d * d);
 }
 
+double Summary::standard_error() const noexcept {
+  return n > 0 ? stddev / std::sqrt(static_cast<double>(n)) : 0.0;
+}
+
 Summary summarize(std::span<const double> values) {
   Summary s;
   s.n = values.size();

@@ -63,12 +63,15 @@ class MetricsEvaluator {
   std::map<Policy, std::optional<double>> cache_;
 };
 
-/// A mean over runs with its spread.
+/// A mean over independent runs with its spread: the one statistics type of the comparisons,
+/// the reports and the classic experiments' verdicts.
 struct Summary {
   double mean = 0.0;    ///< sample mean
   double stddev = 0.0;  ///< sample standard deviation (n − 1 denominator; 0 when n < 2)
   double ci95 = 0.0;    ///< half-width of the 95% Student-t confidence interval of the mean
   std::size_t n = 0;    ///< number of values
+  /// The standard error of the mean, s/√n (0 with no values).
+  double standard_error() const noexcept;
 };
 
 /// The summary of `values` (a non-finite value makes the mean non-finite).

@@ -6,8 +6,8 @@
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/reference.hpp"
 #include "mdp/experiment/run.hpp"
-#include "mdp/util/stopwatch.hpp"
 #include "mdp/problems/blackjack.hpp"
+#include "mdp/util/stopwatch.hpp"
 
 namespace mdp::classic {
 
@@ -170,7 +170,7 @@ Result blackjack(const RunOptions& options) {
       a.push_back(100 * agreement[static_cast<std::size_t>(i)][j]);
       r.push_back(value_rms[static_cast<std::size_t>(i)][j]);
     }
-    const MeanEstimate ea = estimate(a), er = estimate(r);
+    const Summary ea = summarize(a), er = summarize(r);
     ca.x.push_back(static_cast<double>(kCheckpoints[j]));
     ca.y.push_back(ea.mean);
     cv.x.push_back(static_cast<double>(kCheckpoints[j]));
@@ -224,7 +224,7 @@ Result blackjack(const RunOptions& options) {
     rms_final.push_back(std::sqrt(ss / 200.0));
     max_final.push_back(mx);
   }
-  const MeanEstimate ea = estimate(agree_final), er = estimate(rms_final), em = estimate(max_final);
+  const Summary ea = summarize(agree_final), er = summarize(rms_final), em = summarize(max_final);
   res.checks.push_back(claim_check(
       "mc-es-policy", "Monte Carlo ES's greedy policy vs π*", "π* (200 of 200 states)",
       format_number(ea.mean, 4) + " ± " + format_number(ea.standard_error(), 2) +

@@ -4,13 +4,13 @@
 #include <cmath>
 
 #include "mdp/env/mdp_environment.hpp"
-#include "mdp/lab/classic/epsilon_soft.hpp"
 #include "mdp/experiment/reference.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/classic/epsilon_soft.hpp"
+#include "mdp/problems/cliff_walk.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/policy_iteration.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "mdp/problems/cliff_walk.hpp"
 
 namespace mdp::classic {
 
@@ -185,7 +185,7 @@ Result cliff(const RunOptions& options) {
   const double limits[2] = {best_soft.value[start], around_optimal.value[start]};
   const FigureReading* published[2] = {&kSarsaLevel, &kQLevel};
   for (std::size_t k = 0; k < results.size(); ++k) {
-    const MeanEstimate est = estimate(level[k]);
+    const Summary est = summarize(level[k]);
     // The book does not say how many runs its curves average, so its own noise is taken as
     // that of a single run's 400-episode mean (book_runs = 1): the widest case.
     res.checks.push_back(statistical_check(std::string(k == 0 ? "sarsa" : "q-learning") + "-level",
@@ -223,7 +223,7 @@ Result cliff(const RunOptions& options) {
     std::vector<double> d;
     for (int i = 0; i < runs; ++i)
       d.push_back(level[0][static_cast<std::size_t>(i)] - level[1][static_cast<std::size_t>(i)]);
-    const MeanEstimate est = estimate(d);
+    const Summary est = summarize(d);
     const double z = est.standard_error() > 0 ? est.mean / est.standard_error() : 0.0;
     res.checks.push_back(
         significance_claim("sarsa-better-online", "online performance: Sarsa above Q-learning",

@@ -3,13 +3,13 @@
 #include <cmath>
 
 #include "mdp/env/mdp_environment.hpp"
-#include "mdp/lab/classic/epsilon_soft.hpp"
 #include "mdp/experiment/reference.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/classic/epsilon_soft.hpp"
 #include "mdp/model/policy.hpp"
+#include "mdp/problems/registry.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "mdp/problems/registry.hpp"
 
 namespace mdp::classic {
 
@@ -130,7 +130,7 @@ Result dyna_maze(const RunOptions& options) {
     Curve c;
     c.name = std::to_string(kPlanning[k]) + " planning steps";
     for (int e = 2; e <= kEpisodes; ++e) {
-      const MeanEstimate est = estimate(per_run(k, e));
+      const Summary est = summarize(per_run(k, e));
       c.x.push_back(e);
       c.y.push_back(est.mean);
       c.lo.push_back(est.mean - 2 * est.standard_error());
@@ -139,7 +139,7 @@ Result dyna_maze(const RunOptions& options) {
     plot.curves.push_back(std::move(c));
     std::vector<Cell> row{number_cell(kPlanning[k])};
     for (int e : kTableEpisodes) {
-      const MeanEstimate est = estimate(per_run(k, e));
+      const Summary est = summarize(per_run(k, e));
       row.push_back(Cell{
           format_number(est.mean, 4) + " ± " + format_number(est.standard_error(), 2), est.mean});
     }
@@ -151,7 +151,7 @@ Result dyna_maze(const RunOptions& options) {
   if (!results.empty()) {
     // Every value is 0 until the goal is first reached (reward 0, planning replays zero-reward
     // transitions), so every action ties and the first episode is a uniform random walk.
-    const MeanEstimate first = estimate(per_run(0, 1));
+    const Summary first = summarize(per_run(0, 1));
     res.checks.push_back(
         statistical_check("first-episode", "first episode (n = 0): mean length", random_walk, 0.0,
                           "exact: expected hitting time of the uniform random walk", first, 0, 4));
@@ -186,7 +186,7 @@ Result dyna_maze(const RunOptions& options) {
           s += static_cast<double>(run.episode_length[static_cast<std::size_t>(e)]);
         last.push_back(s / 10);
       }
-      const MeanEstimate est = estimate(last);
+      const Summary est = summarize(last);
       res.checks.push_back(
           info_row("level-" + std::to_string(kPlanning[k]),
                    "n = " + std::to_string(kPlanning[k]) + ": mean length, episodes 41–50",

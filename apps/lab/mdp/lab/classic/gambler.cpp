@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mdp/problems/gamblers.hpp"
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "mdp/problems/gamblers.hpp"
 
 namespace mdp::classic {
 

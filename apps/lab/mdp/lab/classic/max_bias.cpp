@@ -4,8 +4,8 @@
 
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/run.hpp"
-#include "mdp/util/stopwatch.hpp"
 #include "mdp/problems/max_bias.hpp"
+#include "mdp/util/stopwatch.hpp"
 
 namespace mdp::classic {
 
@@ -23,7 +23,7 @@ const FigureReading kDoubleEnd{"Double Q-learning at episode 300", 0.05, 0.03, "
 
 // A statistical check of a reading of Figure 6.5 (made from the book's 10 000 runs).
 Check reading_check(std::string id, std::string quantity, const FigureReading& reading,
-                    const MeanEstimate& measured) {
+                    const Summary& measured) {
   return statistical_check(std::move(id), std::move(quantity), reading.value, reading.precision,
                            reading.source + " (read " + precision_text(reading) + ")", measured,
                            kBookRuns);
@@ -133,7 +133,7 @@ Result max_bias(const RunOptions& options) {
     Curve c;
     c.name = names[k];
     for (int e = 1; e <= kEpisodes; ++e) {
-      const MeanEstimate p = p_at(k, e);
+      const Summary p = p_at(k, e);
       c.x.push_back(e);
       c.y.push_back(100 * p.mean);
       c.lo.push_back(100 * (p.mean - 2 * p.standard_error()));
@@ -142,7 +142,7 @@ Result max_bias(const RunOptions& options) {
     plot.curves.push_back(std::move(c));
     std::vector<Cell> row{text_cell(names[k])};
     for (int e : kTableEpisodes) {
-      const MeanEstimate p = p_at(k, e);
+      const Summary p = p_at(k, e);
       row.push_back(
           Cell{format_fixed(100 * p.mean, 1) + " ± " + format_fixed(100 * p.standard_error(), 1),
                100 * p.mean});
@@ -164,7 +164,7 @@ Result max_bias(const RunOptions& options) {
     res.checks.push_back(reading_check("q-peak",
                                        "Q-learning: peak (at episode " + std::to_string(peak) + ")",
                                        kQPeak, p_at(0, peak)));
-    const MeanEstimate pk = p_at(0, peak);
+    const Summary pk = p_at(0, peak);
     res.checks.push_back(significance_claim(
         "q-prefers-left", "Q-learning: left more often than right early on",
         "initially much more often left than right",
@@ -178,7 +178,7 @@ Result max_bias(const RunOptions& options) {
     double worst = std::numeric_limits<double>::infinity();
     int at = 1;
     for (int e = 1; e <= kEpisodes; ++e) {
-      const MeanEstimate p = p_at(0, e);
+      const Summary p = p_at(0, e);
       const double z = (p.mean - kOptimal) / std::max(p.standard_error(), 1e-300);
       if (z < worst) worst = z, at = e;
     }
@@ -198,7 +198,7 @@ Result max_bias(const RunOptions& options) {
     double worst = -std::numeric_limits<double>::infinity();
     int at = 1;
     for (int e = 1; e <= kEpisodes; ++e) {
-      const MeanEstimate p = p_at(1, e);
+      const Summary p = p_at(1, e);
       const double z = (p.mean - 0.5) / std::max(p.standard_error(), 1e-300);
       if (z > worst) worst = z, at = e;
     }
@@ -222,8 +222,8 @@ Result max_bias(const RunOptions& options) {
       for (int e = 2; e <= kEpisodes; ++e)
         if (count[static_cast<std::size_t>(e - 1)] > count[static_cast<std::size_t>(peak - 1)])
           peak = e;
-      const MeanEstimate p = proportion_estimate(count[static_cast<std::size_t>(peak - 1)], n);
-      const MeanEstimate end = proportion_estimate(count.back(), n);
+      const Summary p = proportion_estimate(count[static_cast<std::size_t>(peak - 1)], n);
+      const Summary end = proportion_estimate(count.back(), n);
       sens.rows.push_back(
           {number_cell(actions),
            Cell{format_fixed(100 * p.mean, 1) + " ± " + format_fixed(100 * p.standard_error(), 1),

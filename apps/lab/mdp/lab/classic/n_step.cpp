@@ -91,7 +91,7 @@ Result n_step(const RunOptions& options) {
       for (int r = 0; r < runs; ++r)
         d.push_back(curves[k].runs[i][static_cast<std::size_t>(r)] -
                     curves[best].runs[ia][static_cast<std::size_t>(r)]);
-      const MeanEstimate m = estimate(d);
+      const Summary m = summarize(d);
       return m.standard_error() > 0 ? m.mean / m.standard_error() : 0.0;
     };
     const double z1 = margin(0), zmax = margin(curves.size() - 1);

@@ -6,10 +6,10 @@
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/reference.hpp"
 #include "mdp/model/policy.hpp"
+#include "mdp/problems/registry.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/util/stopwatch.hpp"
-#include "mdp/problems/registry.hpp"
 
 namespace mdp::classic {
 

@@ -44,7 +44,7 @@ MeanCurve mean_curve(const ErrorCurves& curves) {
   for (const auto& run : curves.rms) len = std::min(len, run.size());
   if (curves.rms.empty()) len = 0;
   for (std::size_t e = 0; e < len; ++e) {
-    const MeanEstimate est = estimate(at_episode(curves, e));
+    const Summary est = summarize(at_episode(curves, e));
     m.mean.push_back(est.mean);
     m.standard_error.push_back(est.standard_error());
   }
@@ -89,7 +89,7 @@ std::vector<StudyCurve> alpha_study(const Environment& env, const std::vector<St
         per_run.push_back(sum / episodes);
       }
       curve.alphas.push_back(alpha);
-      curve.error.push_back(estimate(per_run));
+      curve.error.push_back(summarize(per_run));
       curve.runs.push_back(std::move(per_run));
     }
     out.push_back(std::move(curve));

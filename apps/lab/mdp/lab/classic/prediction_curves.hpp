@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "mdp/env/environment.hpp"
-#include "mdp/lab/classic/report.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/classic/report.hpp"
 #include "mdp/learn/learner.hpp"
 
 namespace mdp::classic {
@@ -60,7 +60,7 @@ struct StudyCurve {
   std::string label;                      ///< the method's label
   std::vector<double> alphas;             ///< the α values run
   std::vector<std::vector<double>> runs;  ///< [α][run] the per-run average error
-  std::vector<MeanEstimate> error;        ///< [α] mean and spread over runs
+  std::vector<Summary> error;             ///< [α] mean and spread over runs
 };
 
 /// Runs every method at every α of `alphas` (all in (0, 1]) for `runs` runs of `episodes`

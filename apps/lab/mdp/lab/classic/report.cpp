@@ -40,31 +40,16 @@ std::string format_fixed(double x, int decimals) {
   return s;
 }
 
-double MeanEstimate::standard_error() const {
-  return n > 0 ? stddev / std::sqrt(static_cast<double>(n)) : 0.0;
-}
-
-MeanEstimate proportion_estimate(std::int64_t successes, std::int64_t trials) {
-  MeanEstimate e;
-  e.n = static_cast<int>(trials);
+Summary proportion_estimate(std::int64_t successes, std::int64_t trials) {
+  Summary e;
+  e.n = static_cast<std::size_t>(trials);
   if (trials == 0) return e;
   e.mean = static_cast<double>(successes) / static_cast<double>(trials);
   // The sample standard deviation of 0/1 values.
-  if (trials > 1)
+  if (trials > 1) {
     e.stddev = std::sqrt(e.mean * (1.0 - e.mean) * static_cast<double>(trials) /
                          static_cast<double>(trials - 1));
-  return e;
-}
-
-MeanEstimate estimate(std::span<const double> values) {
-  MeanEstimate e;
-  e.n = static_cast<int>(values.size());
-  if (values.empty()) return e;
-  e.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(e.n);
-  if (e.n > 1) {
-    double ss = 0.0;
-    for (double v : values) ss += (v - e.mean) * (v - e.mean);
-    e.stddev = std::sqrt(ss / static_cast<double>(e.n - 1));
+    e.ci95 = student_t95(e.n - 1) * e.standard_error();
   }
   return e;
 }
@@ -89,8 +74,7 @@ Check exact_check(std::string id, std::string quantity, double published, double
 }
 
 Check statistical_check(std::string id, std::string quantity, double published, double reading,
-                        std::string source, const MeanEstimate& m, int book_runs, int digits,
-                        double z) {
+                        std::string source, const Summary& m, int book_runs, int digits, double z) {
   Check c;
   c.id = std::move(id);
   c.quantity = std::move(quantity);
@@ -100,7 +84,8 @@ Check statistical_check(std::string id, std::string quantity, double published, 
   // The book's curve is a mean of its own runs, with (we assume) the same per-run spread as
   // ours: the difference of the two means has standard error s·√(1/n + 1/n_book).
   const double book = book_runs > 0 ? 1.0 / book_runs : 0.0;  // 0: an exact published value
-  const double se = m.stddev * std::sqrt(1.0 / std::max(1, m.n) + book);
+  const double se =
+      m.stddev * std::sqrt(1.0 / static_cast<double>(std::max<std::size_t>(1, m.n)) + book);
   c.tolerance = z * se + reading;
   c.published = format_number(published, digits) + " ± " + format_number(reading, 2);
   c.measured = format_number(m.mean, digits) + " ± " + format_number(m.standard_error(), 2);

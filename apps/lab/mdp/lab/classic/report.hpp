@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include "mdp/experiment/metrics.hpp"
+#include "mdp/lab/svg_plot.hpp"
 #include "mdp/experiment/run.hpp"
 
 namespace mdp::classic {
@@ -54,20 +56,8 @@ struct Check {
   bool inconclusive = false;
 };
 
-/// A measured mean over independent runs.
-struct MeanEstimate {
-  double mean = 0.0;    ///< the sample mean
-  double stddev = 0.0;  ///< the sample standard deviation of the per-run values
-  int n = 0;            ///< the number of runs
-  /// The standard error of the mean, s/√n.
-  double standard_error() const;
-};
-
-/// The mean and spread of per-run values.
-MeanEstimate estimate(std::span<const double> values);
-
 /// The mean and spread of `trials` 0/1 values of which `successes` are 1.
-MeanEstimate proportion_estimate(std::int64_t successes, std::int64_t trials);
+Summary proportion_estimate(std::int64_t successes, std::int64_t trials);
 
 /// An exact check: passes when |measured − published| ≤ tolerance.
 Check exact_check(std::string id, std::string quantity, double published, double measured,
@@ -77,8 +67,8 @@ Check exact_check(std::string id, std::string quantity, double published, double
 /// `book_runs` runs: tolerance z·s·√(1/n + 1/book_runs) + `reading` (see the file notes).
 /// `book_runs` = 0 marks an exact published value (no sampling noise on the book's side).
 Check statistical_check(std::string id, std::string quantity, double published, double reading,
-                        std::string source, const MeanEstimate& measured, int book_runs,
-                        int digits = 3, double z = 3.0);
+                        std::string source, const Summary& measured, int book_runs, int digits = 3,
+                        double z = 3.0);
 
 /// A claim of the book's text, judged by `holds`; `basis` says how.
 Check claim_check(std::string id, std::string quantity, std::string published, std::string measured,
@@ -120,14 +110,8 @@ struct Table {
   std::vector<std::vector<Cell>> rows;  ///< the cells, row by row
 };
 
-/// One curve of a plot, with an optional band (e.g. ± 2 standard errors).
-struct Curve {
-  std::string name;        ///< legend text
-  std::vector<double> x;   ///< abscissae
-  std::vector<double> y;   ///< ordinates (NaN: no point)
-  std::vector<double> lo;  ///< lower edge of the band (empty, or the size of y)
-  std::vector<double> hi;  ///< upper edge of the band (empty, or the size of y)
-};
+/// One curve of a graph, with its optional band: the plot model of the SVG charts.
+using Curve = lab::plot::Series;
 
 /// The data of one of the book's graphs.
 struct Plot {

@@ -33,7 +33,7 @@ double paired_z(const std::vector<double>& a, const std::vector<double>& b) {
     if (std::isinf(b[i]) && !std::isinf(a[i])) return -std::numeric_limits<double>::infinity();
     d.push_back(std::isinf(a[i]) ? 0.0 : a[i] - b[i]);
   }
-  const MeanEstimate m = estimate(d);
+  const Summary m = summarize(d);
   return m.standard_error() > 0 ? m.mean / m.standard_error() : 0.0;
 }
 
@@ -180,7 +180,7 @@ Result td_lambda(const RunOptions& options) {
       std::vector<double> d;
       for (std::size_t r = 0; r < td[l].runs[i].size(); ++r)
         d.push_back(td[l].runs[i][r] - offline[l].runs[i][r]);
-      const MeanEstimate m = estimate(d);
+      const Summary m = summarize(d);
       // What the difference exceeds the reading precision by, beyond its sampling noise.
       const double excess = std::abs(m.mean) - 3.0 * m.standard_error() - 0.02;
       if (excess > worst_excess)

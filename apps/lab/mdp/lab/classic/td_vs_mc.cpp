@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "mdp/env/mdp_environment.hpp"
-#include "mdp/lab/classic/prediction_curves.hpp"
 #include "mdp/experiment/reference.hpp"
+#include "mdp/lab/classic/prediction_curves.hpp"
 #include "mdp/model/policy.hpp"
-#include "mdp/util/stopwatch.hpp"
 #include "mdp/problems/random_walk.hpp"
+#include "mdp/util/stopwatch.hpp"
 
 namespace mdp::classic {
 
@@ -258,7 +258,7 @@ Result td_vs_mc(const RunOptions& options) {
       for (int i = 0; i < runs; ++i)
         d.push_back(curves[mc].rms[static_cast<std::size_t>(i)][e] -
                     curves[td].rms[static_cast<std::size_t>(i)][e]);
-      const MeanEstimate est = estimate(d);
+      const Summary est = summarize(d);
       const double z = est.standard_error() > 0 ? est.mean / est.standard_error() : 0.0;
       res.checks.push_back(significance_claim(
           "td-better-" + std::to_string(e), "best TD below best MC at episode " + std::to_string(e),
@@ -276,7 +276,7 @@ Result td_vs_mc(const RunOptions& options) {
     for (int i = 0; i < runs; ++i)
       d.push_back(curves[k].rms[static_cast<std::size_t>(i)][kEpisodes] -
                   curves[k].rms[static_cast<std::size_t>(i)][low]);
-    const MeanEstimate est = estimate(d);
+    const Summary est = summarize(d);
     const double z = est.standard_error() > 0 ? est.mean / est.standard_error() : 0.0;
     res.checks.push_back(significance_claim(
         "td-0.15-rises", "TD α = 0.15: lowest error before the end, then up again",
