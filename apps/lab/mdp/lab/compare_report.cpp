@@ -561,13 +561,6 @@ nlohmann::json study_json(const Study& st) {
 
 namespace {
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string csv_number(double x) {
   return std::isfinite(x) ? fmt::format("{}", x) : "";
 }

@@ -63,4 +63,25 @@ std::string table(const std::vector<std::vector<std::string>>& rows) {
   return out;
 }
 
+std::string thousands(std::int64_t n) {
+  std::string s = std::to_string(n), out;
+  const int lead = static_cast<int>(s.size()) % 3;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i && (static_cast<int>(i) - lead) % 3 == 0) out += ',';
+    out += s[i];
+  }
+  return out;
+}
+
+std::string pct(double x) {
+  return fmt::format("{:.0f}%", 100.0 * x);
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 }  // namespace mdp::lab

@@ -4,6 +4,7 @@
 /// solver tables, the comparison reports, the tour and the walkthrough narrations.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,15 @@ std::string table(const std::vector<std::vector<std::string>>& rows);
 /// The display width of UTF-8 text: code points, with combining diacritics (U+0300–U+036F,
 /// as in P̂) taking no column of their own.
 std::size_t display_width(const std::string& s);
+
+/// A count with thousands separators: 198450 → "198,450".
+std::string thousands(std::int64_t n);
+
+/// A fraction as a whole percentage: 0.955 → "96%".
+std::string pct(double x);
+
+/// A CSV field: as it is, or quoted (with doubled quotes) when it holds a comma, quote or
+/// newline (RFC 4180).
+std::string csv_field(const std::string& s);
 
 }  // namespace mdp::lab

@@ -15,26 +15,12 @@ using problems::PendulumTaskKind;
 
 namespace {
 
-std::string pct(double x) {
-  return fmt::format("{:.0f}%", 100.0 * x);
-}
-
 std::string seconds_text(double s) {
   return std::isfinite(s) ? fmt::format("{:.2f} s", s) : "never";
 }
 
 nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-}
-
-std::string thousands(std::int64_t n) {
-  std::string s = std::to_string(n), out;
-  const int lead = static_cast<int>(s.size()) % 3;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (i && (static_cast<int>(i) - lead) % 3 == 0) out += ',';
-    out += s[i];
-  }
-  return out;
 }
 
 nlohmann::json flight_json(const mdp::problems::FlightResult& f, bool balance) {

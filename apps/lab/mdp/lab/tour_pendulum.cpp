@@ -31,20 +31,6 @@ constexpr const char* kTitle = "The pendulum on a cart: learning the model";
 // LSPI (JMLR 2003, §9.1) made this cart-pole of Wang, Tanaka & Griffin (1996) a benchmark.
 constexpr const char* kSource = "Lagoudakis & Parr 2003";
 
-std::string thousands(std::int64_t n) {
-  std::string s = std::to_string(n), out;
-  const int lead = static_cast<int>(s.size()) % 3;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (i && (static_cast<int>(i) - lead) % 3 == 0) out += ',';
-    out += s[i];
-  }
-  return out;
-}
-
-std::string pct(double x) {
-  return fmt::format("{:.0f}%", 100.0 * x);
-}
-
 double flight_seconds(const FlightResult& f) {
   return f.steps * f.seconds_per_step;
 }

@@ -12,6 +12,8 @@
 
 namespace mdp::classic {
 
+using lab::csv_field;
+
 namespace {
 
 nlohmann::json number_or_null(double x) {
@@ -33,13 +35,6 @@ nlohmann::json published_json(const ExperimentInfo& e) {
                  {"kind", to_string(p.kind)},
                  {"source", p.source}});
   return a;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 std::string csv_number(double x) {
