@@ -72,7 +72,7 @@ void run_pendulum(const PendulumArgs& a) {
   o.samples = a.samples;
   o.episodes = a.episodes;
   o.seed = a.seed;
-  o.method = a.method;
+  o.method = mdp::parse_solve_method(a.method);
   o.epsilon = a.epsilon;
   o.flights = a.flights;
   if (a.seconds > 0.0)
@@ -141,11 +141,15 @@ void add_pendulum_command(CLI::App& app) {
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
   cmd->add_option("--seed", a->seed, "Seed of every random choice")->default_val(1);
   std::string methods;
-  for (const auto& m : mdp::solver_methods())
-    methods += (methods.empty() ? "" : ", ") + m + " (" + mdp::describe_method(m) + ")";
+  std::vector<std::string> choices;
+  for (const mdp::SolveMethod m : mdp::solver_methods()) {
+    methods +=
+        (methods.empty() ? "" : ", ") + mdp::to_string(m) + " (" + mdp::describe_method(m) + ")";
+    choices.push_back(mdp::to_string(m));
+  }
   cmd->add_option("--method", a->method, "Exact solver for the learned model: " + methods)
       ->default_str("vi")
-      ->check(CLI::IsMember(mdp::solver_methods()));
+      ->check(CLI::IsMember(choices));
   cmd->add_option("--epsilon", a->epsilon, "Certified tolerance of the solver")
       ->default_val(1e-6)
       ->check(CLI::PositiveNumber);

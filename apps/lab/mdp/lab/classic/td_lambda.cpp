@@ -33,7 +33,7 @@ double paired_z(const std::vector<double>& a, const std::vector<double>& b) {
     if (std::isinf(b[i]) && !std::isinf(a[i])) return -std::numeric_limits<double>::infinity();
     d.push_back(std::isinf(a[i]) ? 0.0 : a[i] - b[i]);
   }
-  const MeanEstimate m = estimate(d);
+  const Summary m = summarize(d);
   return m.standard_error() > 0 ? m.mean / m.standard_error() : 0.0;
 }
 
@@ -51,13 +51,14 @@ ExperimentInfo td_lambda_info() {
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 3 s";
-  i.published = {{"error at α = 0 (every λ)", "√0.3 = 0.5477", "exact", "V = 0 vs −0.9 … 0.9"},
-                 {"offline λ-return vs n-step TD", "slightly better at the best α and λ", "text",
-                  "Figure 12.3 caption"},
-                 {"TD(λ) vs offline λ-return", "virtually identical at low α, worse at high α",
-                  "text", "Figure 12.6 caption"},
-                 {"lowest error of the offline λ-return", "about 0.25, at λ 0.8–0.95", "reading",
-                  "Figure 12.3, ±0.02"}};
+  i.published = {
+      {"error at α = 0 (every λ)", "√0.3 = 0.5477", PublishedKind::exact, "V = 0 vs −0.9 … 0.9"},
+      {"offline λ-return vs n-step TD", "slightly better at the best α and λ", PublishedKind::text,
+       "Figure 12.3 caption"},
+      {"TD(λ) vs offline λ-return", "virtually identical at low α, worse at high α",
+       PublishedKind::text, "Figure 12.6 caption"},
+      {"lowest error of the offline λ-return", "about 0.25, at λ 0.8–0.95", PublishedKind::reading,
+       "Figure 12.3, ±0.02"}};
   i.run = [](const RunOptions& o) { return td_lambda(o); };
   return i;
 }
@@ -179,7 +180,7 @@ Result td_lambda(const RunOptions& options) {
       std::vector<double> d;
       for (std::size_t r = 0; r < td[l].runs[i].size(); ++r)
         d.push_back(td[l].runs[i][r] - offline[l].runs[i][r]);
-      const MeanEstimate m = estimate(d);
+      const Summary m = summarize(d);
       // What the difference exceeds the reading precision by, beyond its sampling noise.
       const double excess = std::abs(m.mean) - 3.0 * m.standard_error() - 0.02;
       if (excess > worst_excess)
