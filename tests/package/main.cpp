@@ -62,7 +62,7 @@ int main() {
   for (const mdp::Solution* s : {&pi, &vi}) {
     const double err =
         std::max(std::abs(s->value[0] - v_star[0]), std::abs(s->value[1] - v_star[1]));
-    check(err < 1e-8, s->method + ": V* = (" + mdp::lab::num(s->value[0]) + ", " +
+    check(err < 1e-8, mdp::to_string(s->method) + ": V* = (" + mdp::lab::num(s->value[0]) + ", " +
                           mdp::lab::num(s->value[1]) + ") against the closed form, error " +
                           mdp::lab::num(err, 2));
   }
