@@ -1,8 +1,11 @@
 add_library(mdplab_options INTERFACE)
 target_compile_options(mdplab_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion
-                       # GCC 12 false positives on std::string concatenation at -O2+ (PR105329)
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+                       # GCC 12 false positives on std::string concatenation at -O2+ (PR105329;
+                       # stringop-overflow: PR105651, seen on "s" + std::to_string(i) once unity
+                       # batches inline more across files)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-stringop-overflow>)
 if(MDPLAB_SANITIZE)
   # -O1 keeps the sanitized suite within minutes (Eigen at -O0 is tens of times slower) while
   # still reporting exact lines; _GLIBCXX_ASSERTIONS adds bounds checks to the standard library.
