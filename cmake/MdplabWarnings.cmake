@@ -2,8 +2,7 @@ add_library(mdplab_options INTERFACE)
 target_compile_options(mdplab_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion
                        # GCC 12 false positives on std::string concatenation at -O2+ (PR105329;
-                       # stringop-overflow: PR105651, seen on "s" + std::to_string(i) once unity
-                       # batches inline more across files)
+                       # -Wstringop-overflow on "s" + std::to_string(i) in the test batches)
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-stringop-overflow>)
 if(MDPLAB_SANITIZE)
