@@ -18,12 +18,6 @@ namespace mdp::lab {
 
 namespace {
 
-std::size_t display_width(const std::string& s) {
-  std::size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-  return n;
-}
-
 std::string pad_center(const std::string& s, std::size_t width) {
   const std::size_t w = display_width(s);
   if (w >= width) return s;
