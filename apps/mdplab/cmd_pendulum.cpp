@@ -1,4 +1,4 @@
-// mdplab pendulum: the pendulum on a cart, from a learned model (issue 7). Learns a tabular
+// mdplab pendulum: the pendulum on a cart, from a learned model. Learns a tabular
 // model from the simulator, solves it exactly, flies the greedy policy on the true noisy
 // simulator, and compares with Q(lambda) trained on the simulator directly.
 
@@ -10,10 +10,10 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "mdp/lab/pendulum_report.hpp"
+#include "mdp/lab/pendulum_study.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/lab/pendulum_json.hpp"
-#include "mdp/lab/pendulum_study.hpp"
 
 namespace mdplab {
 
@@ -51,192 +51,6 @@ struct PendulumArgs {
   double target = 0.95;
   Format format = Format::text;
 };
-
-std::string pct(double x) {
-  return fmt::format("{:.0f}%", 100.0 * x);
-}
-
-std::string seconds_text(double s) {
-  return std::isfinite(s) ? fmt::format("{:.2f} s", s) : "never";
-}
-
-std::string thousands(std::int64_t n) {
-  std::string s = std::to_string(n), out;
-  const int lead = static_cast<int>(s.size()) % 3;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (i && (static_cast<int>(i) - lead) % 3 == 0) out += ',';
-    out += s[i];
-  }
-  return out;
-}
-
-void print_text(const mdp::lab::PendulumStudyResult& r, const PendulumArgs& a) {
-  const bool balance = r.task.kind == PendulumTaskKind::balance;
-  const auto& mb = r.model;
-  const auto& sim = r.task.simulator;
-  std::string forces;
-  for (double f : r.task.forces) forces += (forces.empty() ? "" : "/") + num(f);
-  std::cout << fmt::format(
-      "{}: the cart-pendulum of Wang, Tanaka & Griffin (1996) as in Lagoudakis & Parr\n"
-      "  plant m {} kg, M {} kg, l {} m, g {}; forces {} N + U(-{}, {}) N noise; "
-      "dt {} s, RK4 x {}\n\n",
-      r.task.name(), num(sim.plant.m), num(sim.plant.M), num(sim.plant.l), num(sim.plant.g), forces,
-      num(sim.noise), num(sim.noise), num(sim.dt), sim.substeps);
-  if (mb.fit) {
-    const auto& f = *mb.fit;
-    const auto& t = mb.true_plant;
-    std::cout << fmt::format(
-        "identify {} s of noisy data ({} transitions; sensor noise {} rad, {} rad/s), {} in {} "
-        "evaluations:\n",
-        num(f.seconds_of_data), f.transitions, num(a.sigma_theta), num(a.sigma_omega),
-        f.fit.algorithm, f.fit.evaluations);
-    std::vector<std::vector<std::string>> rows{
-        {"parameter", "true", "fitted", "rel. error", "std. error"}};
-    const double fitted[] = {f.plant.m, f.plant.M, f.plant.l};
-    const double truth[] = {t.m, t.M, t.l};
-    const char* names[] = {"m (kg)", "M (kg)", "l (m)"};
-    for (int i = 0; i < 3; ++i)
-      rows.push_back({names[i], num(truth[i]), num(fitted[i], 5),
-                      fmt::format("{:.2f}%", 100.0 * std::abs(fitted[i] - truth[i]) / truth[i]),
-                      num(f.fit.standard_errors[static_cast<std::size_t>(i)], 3)});
-    const double tot = f.plant.m + f.plant.M, ttot = t.m + t.M;
-    std::cout << table(rows)
-              << fmt::format(
-                     "identifiable combinations: l {} ({:.2f}%), m + M {} ({:.2f}%), "
-                     "m/(m+M) {} ({:.2f}%)\n\n",
-                     num(f.plant.l, 4), 100.0 * std::abs(f.plant.l - t.l) / t.l, num(tot, 4),
-                     100.0 * std::abs(tot - ttot) / ttot, num(f.plant.m / tot, 4),
-                     100.0 * std::abs(f.plant.m / tot - t.m / ttot) / (t.m / ttot));
-  }
-  if (r.partial && mb.rows == 0) {
-    std::cout << "PARTIAL: interrupted while learning the model\n";
-    return;
-  }
-  std::cout << fmt::format(
-      "model    {}\n         {} states, {} actions, {} rows, {} nonzeros ({:.2f} per row), "
-      "{} unvisited rows\n         {} true-simulator transitions{} in {:.2f} s\n",
-      mb.design, mb.states, mb.actions, mb.rows, mb.nonzeros,
-      static_cast<double>(mb.nonzeros) / static_cast<double>(std::max<mdp::RowIndex>(1, mb.rows)),
-      mb.unvisited_rows, thousands(mb.transitions_sampled),
-      mb.model_transitions
-          ? " (+ " + thousands(mb.model_transitions) + " from the fitted simulator)"
-          : "",
-      mb.sample_seconds);
-  if (mb.solution.value.empty()) {
-    std::cout << "PARTIAL: interrupted while solving\n";
-    return;
-  }
-  std::cout << fmt::format(
-      "solve    {}: {} iterations in {:.3f} s, every value within {} of the model's optimum "
-      "(gamma {})\n",
-      mb.solution.method, mb.solution.iterations, mb.solution.seconds,
-      num(mb.solution.error_bound, 2), num(r.task.gamma));
-  const auto& f = mb.flight;
-  if (f.flights == 0) {
-    std::cout << "PARTIAL: interrupted while flying the policy\n";
-    return;
-  }
-  const double flight_seconds = f.steps * f.seconds_per_step;
-  if (balance)
-    std::cout << fmt::format(
-        "fly      {} starts with theta, omega ~ U(-{}, {}), {} s each on the true noisy plant: "
-        "{}/{} stayed up ({}); mean |theta| over the last 10 s {:.3f} rad\n",
-        f.flights, num(r.task.start_half_width), num(r.task.start_half_width), num(flight_seconds),
-        f.successes, f.flights, pct(f.success_rate), f.mean_abs_theta_last_10s);
-  else
-    std::cout << fmt::format(
-        "fly      {} flights from hanging (theta = pi), {} s each on the true noisy plant: "
-        "{}/{} reached upright (|theta| < {}); median time to upright {}; {} of the last 10 s "
-        "within 30 deg\n",
-        f.flights, num(flight_seconds), f.reached_upright, f.flights, num(r.task.upright_angle),
-        seconds_text(f.median_time_to_upright), pct(f.fraction_up_last_10s));
-
-  if (!r.q_lambda.empty()) {
-    double seconds = 0.0;
-    for (const auto& q : r.q_lambda) seconds += q.seconds;
-    std::cout << fmt::format(
-        "\nQ(lambda) Watkins, lambda {}, alpha {}, epsilon {}, Q0 0, on the simulator: {} "
-        "learner{}, {:.1f} s{}\n",
-        num(a.lambda), num(a.alpha), num(a.q_epsilon), r.q_lambda.size(),
-        r.q_lambda.size() == 1 ? "" : "s", seconds,
-        r.q_lambda.back().partial ? " (PARTIAL: interrupted)" : "");
-  }
-  std::cout << '\n';
-  std::vector<std::vector<std::string>> rows;
-  if (balance) {
-    rows.push_back({"approach", "simulator transitions", "episodes", "states", "nonzeros",
-                    "solve s", "iterations", fmt::format("up {} s", num(flight_seconds)),
-                    "mean |theta|"});
-    rows.push_back({"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
-                    std::to_string(mb.states), std::to_string(mb.nonzeros),
-                    fmt::format("{:.3f}", mb.solution.seconds),
-                    std::to_string(mb.solution.iterations), pct(f.success_rate),
-                    fmt::format("{:.3f}", f.mean_abs_theta_last_10s)});
-    // Training stops when the bar is reached, so a learner's numbers are those at the target.
-    const std::size_t L = r.q_lambda.size();
-    for (std::size_t i = 0; i < L; ++i) {
-      const auto& q = r.q_lambda[i];
-      const std::string who = L > 1 ? fmt::format("Q(lambda) #{}", i + 1) : "Q(lambda)";
-      rows.push_back(
-          {fmt::format("{}, {} {}", who, pct(a.target), q.reached ? "reached" : "not reached"),
-           thousands(q.transitions), std::to_string(q.episodes), std::to_string(mb.states), "-",
-           "-", "-", q.flight.flights ? pct(q.flight.success_rate) : "-",
-           q.flight.flights ? fmt::format("{:.3f}", q.flight.mean_abs_theta_last_10s) : "-"});
-    }
-    if (L > 1) {
-      const auto q = mdp::lab::summarize(r.q_lambda);
-      rows.push_back({fmt::format("Q(lambda), median of {}", L),
-                      thousands(std::lround(q.transitions)), num(q.episodes),
-                      std::to_string(mb.states), "-", "-", "-",
-                      std::isfinite(q.success_rate) ? pct(q.success_rate) : "-",
-                      std::isfinite(q.mean_abs_theta_last_10s)
-                          ? fmt::format("{:.3f}", q.mean_abs_theta_last_10s)
-                          : "-"});
-    }
-  } else {
-    rows.push_back({"approach", "simulator transitions", "episodes", "states", "nonzeros",
-                    "solve s", "iterations", "reached upright", "median time to upright",
-                    "reward per step"});
-    rows.push_back(
-        {"learned model + " + mb.solution.method, thousands(mb.transitions_sampled), "0",
-         std::to_string(mb.states), std::to_string(mb.nonzeros),
-         fmt::format("{:.3f}", mb.solution.seconds), std::to_string(mb.solution.iterations),
-         fmt::format("{}/{}", f.reached_upright, f.flights), seconds_text(f.median_time_to_upright),
-         fmt::format("{:.3f}", f.mean_reward_per_step)});
-    const std::size_t L = r.q_lambda.size();
-    for (std::size_t i = 0; i < L; ++i) {
-      const auto& q = r.q_lambda[i];
-      const std::string who = L > 1 ? fmt::format("Q(lambda) #{}", i + 1) : "Q(lambda)";
-      rows.push_back(
-          {who + " first upright in all",
-           q.episodes_to_upright >= 0 ? thousands(q.transitions_to_upright) : "not reached",
-           q.episodes_to_upright >= 0 ? std::to_string(q.episodes_to_upright) : "-",
-           std::to_string(mb.states), "-", "-", "-", "-", "-", "-"});
-      rows.push_back({who + " to the model's median",
-                      q.reached ? thousands(q.transitions_to_target) : "not reached",
-                      q.reached ? std::to_string(q.episodes_to_target) : "-",
-                      std::to_string(mb.states), "-", "-", "-", "-", "-", "-"});
-      const bool flown = q.flight.flights > 0;
-      rows.push_back(
-          {who + " at the end", thousands(q.transitions), std::to_string(q.episodes),
-           std::to_string(mb.states), "-", "-", "-",
-           flown ? fmt::format("{}/{}", q.flight.reached_upright, q.flight.flights) : "-",
-           flown ? seconds_text(q.flight.median_time_to_upright) : "-",
-           flown ? fmt::format("{:.3f}", q.flight.mean_reward_per_step) : "-"});
-    }
-    if (L > 1) {
-      const auto q = mdp::lab::summarize(r.q_lambda);
-      rows.push_back(
-          {fmt::format("Q(lambda), median of {} at the end", L),
-           thousands(std::lround(q.transitions)), num(q.episodes), std::to_string(mb.states), "-",
-           "-", "-", "-", seconds_text(q.median_time_to_upright),
-           std::isfinite(q.mean_reward_per_step) ? fmt::format("{:.3f}", q.mean_reward_per_step)
-                                                 : "-"});
-    }
-  }
-  std::cout << table(rows);
-  if (r.partial) std::cout << "\nPARTIAL: interrupted; the numbers above cover what finished\n";
-}
 
 void run_pendulum(const PendulumArgs& a) {
   mdp::lab::PendulumStudyOptions o;
@@ -293,7 +107,7 @@ void run_pendulum(const PendulumArgs& a) {
   if (a.format == Format::json)
     std::cout << pendulum_result_json(r).dump(2) << '\n';
   else
-    print_text(r, a);
+    std::cout << pendulum_result_text(r, o);
   if (r.partial) exit_code() = kExitInterrupted;
 }
 
