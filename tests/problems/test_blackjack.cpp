@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "mdp/problems/blackjack.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/registry.hpp"
 
 using namespace mdp;

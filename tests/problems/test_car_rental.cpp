@@ -8,7 +8,7 @@
 
 #include "mdp/model/mdp.hpp"
 #include "mdp/problems/car_rental.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/registry.hpp"
 
 using namespace mdp;

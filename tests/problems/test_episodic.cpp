@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "mdp/model/policy.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/recycling_robot.hpp"
 #include "mdp/problems/registry.hpp"
 #include "mdp/problems/windy_gridworld.hpp"

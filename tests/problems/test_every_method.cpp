@@ -11,7 +11,7 @@
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/registry.hpp"
 
 using namespace mdp;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "mdp/model/error.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/forest.hpp"
 #include "mdp/problems/max_bias.hpp"
 #include "mdp/problems/random_mdp.hpp"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/gamblers.hpp"
 #include "mdp/problems/registry.hpp"
 

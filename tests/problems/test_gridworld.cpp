@@ -11,7 +11,7 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/model/policy.hpp"
-#include "mdp/problems/dp_reference.hpp"
+#include "problems/dp_reference.hpp"
 #include "mdp/problems/gridworld.hpp"
 #include "mdp/problems/registry.hpp"
 
