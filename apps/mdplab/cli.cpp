@@ -86,7 +86,7 @@ std::size_t parse_size(const std::string& text) {
   return static_cast<std::size_t>(v * mult);
 }
 
-LoadedModel load_model(const ModelOptions& o) {
+mdp::lab::ModelSource model_source(const ModelOptions& o) {
   // The flags' own spellings, before the lab layer's checks in its own words.
   if (o.file.empty() == o.problem.empty())
     throw mdp::InvalidArgument("give exactly one of --model FILE and --problem NAME");
@@ -100,7 +100,11 @@ LoadedModel load_model(const ModelOptions& o) {
   source.file_row_tolerance = o.file_row_tolerance;
   source.discount = o.discount;
   if (!o.file.empty()) source.max_memory_bytes = parse_size(o.max_memory);
-  return mdp::lab::load_model(source);
+  return source;
+}
+
+LoadedModel load_model(const ModelOptions& o) {
+  return mdp::lab::load_model(model_source(o));
 }
 
 void print_notes(const LoadedModel& model) {

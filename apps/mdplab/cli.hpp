@@ -49,6 +49,10 @@ std::size_t parse_size(const std::string& text);
 /// Adds `--model`, `--problem` and `--row-tolerance` to `cmd` (exactly one source is required).
 void add_model_options(CLI::App* cmd, ModelOptions& options);
 
+/// The model source the flags name (throws mdp::InvalidArgument, naming the flags at fault,
+/// unless exactly one source is given or when --discount is given for a problem).
+mdp::lab::ModelSource model_source(const ModelOptions& options);
+
 /// Reads or builds the model (throws mdp::Error on bad input, naming the flags at fault).
 LoadedModel load_model(const ModelOptions& options);
 

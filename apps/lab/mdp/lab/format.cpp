@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace mdp::lab {
@@ -19,6 +20,38 @@ std::size_t display_width(const std::string& s) {
     n += (c & 0xC0) != 0x80 && !combining;
   }
   return n;
+}
+
+std::string pad_to(const std::string& s, std::size_t w) {
+  const std::size_t n = display_width(s);
+  return n >= w ? s : s + std::string(w - n, ' ');
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (b < text.size()) {
+    const auto e = text.find('\n', b);
+    out.push_back(text.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  return out;
+}
+
+std::string wnum(double x, int precision) {
+  // Rounding residue such as 0.4·(−3) + 0.6·2 = −2.2e-16 reads as 0 in the text: narrated
+  // models have values of order 1 to 10^4.
+  if (std::abs(x) < 1e-12) return "0";
+  return num(x, precision);
+}
+
+std::string signed_num(double x, int precision) {
+  return (x < 0 ? "" : "+") + wnum(x, precision);
+}
+
+std::string factor(double x, int precision) {
+  return x < 0 ? "(" + wnum(x, precision) + ")" : wnum(x, precision);
 }
 
 std::string num(double x, int precision) {

@@ -20,4 +20,20 @@ std::string table(const std::vector<std::vector<std::string>>& rows);
 /// as in P̂) taking no column of their own.
 std::size_t display_width(const std::string& s);
 
+/// `s` padded with spaces on the right to display width `w` (unchanged when wider).
+std::string pad_to(const std::string& s, std::size_t w);
+
+/// The lines of `text`, without their newlines.
+std::vector<std::string> split_lines(const std::string& text);
+
+/// A number in a narration: `num`, except that rounding residue below 1e-12 reads as "0"
+/// (never "−0" or "2.2e-16"; the JSON keeps every bit).
+std::string wnum(double x, int precision = 6);
+
+/// A reward or increment with its sign: "+3", "-2", "+0".
+std::string signed_num(double x, int precision = 6);
+
+/// `x` as a factor inside an expression: parenthesised when negative ("(-3)").
+std::string factor(double x, int precision = 6);
+
 }  // namespace mdp::lab

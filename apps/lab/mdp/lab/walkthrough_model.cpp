@@ -1,6 +1,8 @@
-// `mdplab walkthrough learned-model`: samples → counts → P̂ → exact solve, on a small grid of
+// The learned-model walkthrough: samples → counts → P̂ → exact solve, on a small grid of
 // the pendulum-balance task (docs/pendulum.md), and the solved policy flown on the true plant.
 // The samples are the uniform-in-cell design's own (mdp/sysid/sampling_trace.hpp).
+
+#include "mdp/lab/walkthrough_model.hpp"
 
 #include <fmt/format.h>
 
@@ -10,26 +12,15 @@
 #include <memory>
 #include <numbers>
 
+#include "mdp/lab/format.hpp"
 #include "mdp/model/error.hpp"
+#include "mdp/problems/pendulum_model.hpp"
 #include "mdp/solve/solver.hpp"
 #include "mdp/sysid/sampling_trace.hpp"
-#include "mdp/problems/pendulum_model.hpp"
-#include "walkthrough.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
-
-struct ModelArgs {
-  int angle_cells = 11;
-  int velocity_cells = 5;
-  std::string forces = "-50/0/50";
-  std::int64_t samples = 20;
-  std::vector<std::string> cells;
-  std::uint64_t seed = 1;
-  int flights = 20;
-  NarrationOptions out;
-};
 
 // A flight summary as text: "20/20 stayed up for 300 s; mean time up 300 s".
 std::string flight_text(const mdp::problems::FlightResult& f) {
@@ -47,7 +38,9 @@ nlohmann::json flight_json(const mdp::problems::FlightResult& f) {
           {"mean_seconds_up", mean_up}, {"mean_reward_per_step", f.mean_reward_per_step}};
 }
 
-void run_learned_model(const ModelArgs& a) {
+}  // namespace
+
+Narration narrate_learned_model(const LearnedModelWalkthroughOptions& a) {
   namespace pp = mdp::problems;
   pp::PendulumTask task = pp::PendulumTask::balance();
   task.angle_cells = a.angle_cells;
@@ -229,36 +222,39 @@ void run_learned_model(const ModelArgs& a) {
                 {"V", vj},
                 {"policy", pj}}},
               {"flights", {{"policy", flight_json(flown)}, {"no_force", flight_json(idle_flown)}}}};
-  emit(n, a.out);
+  return n;
+}
+
+namespace {
+
+std::vector<WalkthroughOption> declare_learned_model(LearnedModelWalkthroughOptions& o) {
+  WalkthroughOption cells{"--cell",
+                          "Narrate only the pairs of these cells (e.g. th0_w0,th1_w0: θ ≈ k·π/n_θ, "
+                          "ω ≈ j·4/n_ω cells from the centre)",
+                          &o.cells, false};
+  cells.delimiter = ',';
+  return {
+      {"--angle-cells", "Angle cells on (-π/2, π/2) (odd)", &o.angle_cells},
+      {"--velocity-cells", "Velocity cells on [-2, 2] rad/s (odd)", &o.velocity_cells},
+      {"--forces", "The forces in newtons, e.g. -50/0/50", &o.forces},
+      {"--samples,-N", "States drawn per (cell, force)", &o.samples},
+      cells,
+      {"--seed,-s", "Seed of the samples and the flights", &o.seed},
+      {"--flights", "Flights of 300 s on the true plant", &o.flights},
+  };
 }
 
 }  // namespace
 
-void add_learned_model_walkthrough(CLI::App& parent) {
-  auto a = std::make_shared<ModelArgs>();
-  auto* cmd = parent.add_subcommand(
+WalkthroughInfo learned_model_walkthrough() {
+  return make_walkthrough(
       "learned-model",
       "Samples -> counts -> P-hat -> exact solve: a small pendulum-balance model learned from its "
-      "simulator, solved, and flown on the true plant");
-  cmd->add_option("--angle-cells", a->angle_cells, "Angle cells on (-π/2, π/2) (odd)")
-      ->default_val(11);
-  cmd->add_option("--velocity-cells", a->velocity_cells, "Velocity cells on [-2, 2] rad/s (odd)")
-      ->default_val(5);
-  cmd->add_option("--forces", a->forces, "The forces in newtons, e.g. -50/0/50")
-      ->default_str("-50/0/50");
-  cmd->add_option("--samples,-N", a->samples, "States drawn per (cell, force)")->default_val(20);
-  cmd->add_option("--cell", a->cells,
-                  "Narrate only the pairs of these cells (e.g. th0_w0,th1_w0: θ ≈ k·π/n_θ, "
-                  "ω ≈ j·4/n_ω cells from the centre)")
-      ->delimiter(',');
-  cmd->add_option("--seed,-s", a->seed, "Seed of the samples and the flights")->default_val(1);
-  cmd->add_option("--flights", a->flights, "Flights of 300 s on the true plant")->default_val(20);
-  add_narration_options(cmd, a->out);
-  cmd->footer(
+      "simulator, solved, and flown on the true plant",
       "Each step is one (cell, force) pair: its N samples, the counts, P-hat and R-hat. "
       "--steps K shows the first K pairs; the solve and the flights are always shown. The "
-      "full-size task is `mdplab pendulum` (docs/pendulum.md).");
-  cmd->callback([a] { run_learned_model(*a); });
+      "full-size task is `mdplab pendulum` (docs/pendulum.md).",
+      &declare_learned_model, &narrate_learned_model);
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -1,29 +1,23 @@
-// `mdplab walkthrough monte-carlo` and `td0`: prediction on given experience, update by update,
+// The monte-carlo and td0 walkthroughs: prediction on given experience, update by update,
 // narrated from the real learners' updates (mdp/learn/prediction_trace.hpp).
+
+#include "mdp/lab/walkthrough_prediction.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <memory>
 
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/walkthrough_input.hpp"
 #include "mdp/learn/prediction_trace.hpp"
 #include "mdp/model/error.hpp"
-#include "walkthrough.hpp"
-#include "mdp/lab/walkthrough_input.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
-struct PredictionArgs {
-  std::vector<std::string> items;
-  std::string file;
-  double gamma = 1.0;
-  double alpha = 0.5;
-  NarrationOptions out;
-};
-
-// The default experience: the book-style episode of the issue, and a second one that never
+// The default experience: a book-style episode, and a second one that never
 // visits A (so the narration shows a state left out of an episode).
 const std::vector<std::string> kDefaultEpisodes{"A,-2,B,+3,A,-2,B,+3,A,-2", "B,+1,C,+2"};
 const std::vector<std::string> kDefaultTransitions{"A,+3,A", "A,-2,B", "B,+1,terminal"};
@@ -42,19 +36,21 @@ std::string episode_text(const std::vector<std::string>& names, const mdp::Recor
   return out + "terminal";
 }
 
-void check_rates(const PredictionArgs& a) {
+void check_rates(const PredictionWalkthroughOptions& a) {
   if (!(a.gamma > 0.0 && a.gamma <= 1.0))
     throw mdp::InvalidArgument("--gamma must be in (0, 1], got " + wnum(a.gamma));
   if (!(a.alpha > 0.0 && a.alpha <= 1.0))
     throw mdp::InvalidArgument("--alpha must be in (0, 1], got " + wnum(a.alpha));
 }
 
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // monte-carlo
 
-void run_monte_carlo(const PredictionArgs& a) {
+Narration narrate_monte_carlo(const MonteCarloWalkthroughOptions& a) {
   check_rates(a);
-  const EpisodeInput in = read_episodes(a.items, a.file, kDefaultEpisodes);
+  const EpisodeInput in = read_episodes(a.episodes, a.file, kDefaultEpisodes);
   const mdp::TrajectoryEnvironment env(in.states, in.episodes, a.gamma);
   const mdp::MonteCarloTrace t = mdp::trace_monte_carlo(env, a.alpha);
   const auto& names = in.states;  // the terminal state is never printed as a visit
@@ -206,15 +202,15 @@ void run_monte_carlo(const PredictionArgs& a) {
   n.result = {{"first_visit", {{"returns", fr}, {"V", fv}}},
               {"every_visit", {{"returns", er}, {"V", ev}}},
               {"constant_alpha", {{"V", ca}}}};
-  emit(n, a.out);
+  return n;
 }
 
 // ---------------------------------------------------------------------------------------------
 // td0
 
-void run_td0(const PredictionArgs& a) {
+Narration narrate_td0(const Td0WalkthroughOptions& a) {
   check_rates(a);
-  const TransitionInput in = read_transitions(a.items, a.file, kDefaultTransitions);
+  const TransitionInput in = read_transitions(a.transitions, a.file, kDefaultTransitions);
   const mdp::TdTrace t = mdp::trace_td0(in.states, in.steps, a.gamma, a.alpha);
   const auto& names = in.states;
   auto next_name = [&](const mdp::ObservedStep& s) {
@@ -284,46 +280,54 @@ void run_td0(const PredictionArgs& a) {
   n.conclusion = fmt::format("After {} {}: V = {}.\n", t.updates.size(),
                              t.updates.size() == 1 ? "update" : "updates", values(t.final_value));
   n.result = {{"V", values_json(t.final_value)}};
-  emit(n, a.out);
+  return n;
 }
 
-CLI::App* add_prediction(CLI::App& parent, const char* name, const char* description,
-                         std::shared_ptr<PredictionArgs> args, bool transitions) {
-  auto* cmd = parent.add_subcommand(name, description);
-  cmd->add_option(transitions ? "transitions" : "episodes", args->items,
-                  transitions ? "Transitions S,R,S' or episodes S,R,S,R,...,S,R (see below)"
-                              : "Episodes S,R,S,R,...,S,R, one per argument (see below)");
-  cmd->add_option("--file,-f", args->file,
-                  std::string("Read the ") + (transitions ? "transitions" : "episodes") +
-                      " from FILE, one per line");
-  cmd->add_option("--gamma", args->gamma, "Discount γ in (0, 1]")->default_val(1.0);
-  cmd->add_option("--alpha", args->alpha,
-                  transitions ? "Step size α in (0, 1]" : "Step size α of constant-α MC, in (0, 1]")
-      ->default_val(0.5);
-  add_narration_options(cmd, args->out);
-  return cmd;
+namespace {
+
+// The options both take; `items` is the positional list of episodes or transitions.
+std::vector<WalkthroughOption> declare_prediction(PredictionWalkthroughOptions& o,
+                                                  std::vector<std::string>& items,
+                                                  bool transitions) {
+  return {
+      {transitions ? "transitions" : "episodes",
+       transitions ? "Transitions S,R,S' or episodes S,R,S,R,...,S,R (see below)"
+                   : "Episodes S,R,S,R,...,S,R, one per argument (see below)",
+       &items, false},
+      {"--file,-f",
+       std::string("Read the ") + (transitions ? "transitions" : "episodes") +
+           " from FILE, one per line",
+       &o.file, false},
+      {"--gamma", "Discount γ in (0, 1]", &o.gamma},
+      {"--alpha", transitions ? "Step size α in (0, 1]" : "Step size α of constant-α MC, in (0, 1]",
+       &o.alpha}};
+}
+
+std::vector<WalkthroughOption> declare_monte_carlo(MonteCarloWalkthroughOptions& o) {
+  return declare_prediction(o, o.episodes, false);
+}
+
+std::vector<WalkthroughOption> declare_td0(Td0WalkthroughOptions& o) {
+  return declare_prediction(o, o.transitions, true);
 }
 
 }  // namespace
 
-void add_monte_carlo_walkthrough(CLI::App& parent) {
-  auto args = std::make_shared<PredictionArgs>();
-  auto* cmd = add_prediction(parent, "monte-carlo",
-                             "First-visit vs every-visit Monte Carlo (and constant-α) on given "
-                             "episodes: which returns each averages",
-                             args, false);
-  cmd->footer(input_format_help(false) +
-              "\nWithout input: the episodes A,-2,B,+3,A,-2,B,+3,A,-2 and B,+1,C,+2.");
-  cmd->callback([args] { run_monte_carlo(*args); });
+WalkthroughInfo monte_carlo_walkthrough() {
+  return make_walkthrough("monte-carlo",
+                          "First-visit vs every-visit Monte Carlo (and constant-α) on given "
+                          "episodes: which returns each averages",
+                          input_format_help(false) +
+                              "\nWithout input: the episodes A,-2,B,+3,A,-2,B,+3,A,-2 and "
+                              "B,+1,C,+2.",
+                          &declare_monte_carlo, &narrate_monte_carlo);
 }
 
-void add_td0_walkthrough(CLI::App& parent) {
-  auto args = std::make_shared<PredictionArgs>();
-  auto* cmd = add_prediction(
-      parent, "td0", "TD(0) one transition at a time, with each target and TD error", args, true);
-  cmd->footer(input_format_help(true) +
-              "\nWithout input: the transitions A,+3,A  A,-2,B  B,+1,terminal.");
-  cmd->callback([args] { run_td0(*args); });
+WalkthroughInfo td0_walkthrough() {
+  return make_walkthrough(
+      "td0", "TD(0) one transition at a time, with each target and TD error",
+      input_format_help(true) + "\nWithout input: the transitions A,+3,A  A,-2,B  B,+1,terminal.",
+      &declare_td0, &narrate_td0);
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

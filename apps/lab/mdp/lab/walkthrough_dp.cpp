@@ -1,32 +1,30 @@
-// `mdplab walkthrough value-iteration` and `policy-iteration`: every Bellman backup written out
+// The value-iteration and policy-iteration walkthroughs: every Bellman backup written out
 // with its numbers, sweep by sweep (or evaluation and improvement, step by step), to the
 // certified end. The numbers are the solvers' own (mdp/solve/backup_trace.hpp).
+
+#include "mdp/lab/walkthrough_dp.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <memory>
 
+#include "mdp/lab/format.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/backup_trace.hpp"
-#include "walkthrough.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
 // Walkthroughs write out every backup of every sweep: beyond this the text is no longer read.
 constexpr mdp::StateIndex kMaxStates = 50;
 
-struct DpArgs {
-  ModelOptions model;
-  double epsilon = 1e-6;
-  NarrationOptions out;
-};
-
-LoadedModel load_small_model(const DpArgs& a) {
-  ModelOptions o = a.model;
-  if (o.file.empty() && o.problem.empty()) o.problem = "recycling-robot";
+LoadedModel load_small_model(const DpWalkthroughOptions& a) {
+  if (!(a.epsilon > 0.0))
+    throw mdp::InvalidArgument("--epsilon must be positive, got " + wnum(a.epsilon));
+  ModelSource o = a.model;
+  if (o.file.empty() && o.problem.empty()) o.problem = kDpDefaultProblem;
   LoadedModel lm = load_model(o);
   if (lm.mdp.num_states() > kMaxStates)
     throw mdp::InvalidArgument(fmt::format(
@@ -117,10 +115,10 @@ std::string backups_text(const mdp::Mdp& m, const std::vector<mdp::StateBackup>&
   const double gamma = m.discount();
   std::size_t sw = 0, aw = 0, ew = 0;
   for (const auto& b : backups) {
-    sw = std::max(sw, text_width(sname(m, b.state)));
+    sw = std::max(sw, display_width(sname(m, b.state)));
     for (const auto& a : b.actions) {
-      aw = std::max(aw, text_width(m.row_action_name(a.row)));
-      ew = std::max(ew, text_width(backup_expression(a, gamma)));
+      aw = std::max(aw, display_width(m.row_action_name(a.row)));
+      ew = std::max(ew, display_width(backup_expression(a, gamma)));
     }
   }
   std::string out;
@@ -159,10 +157,12 @@ nlohmann::json model_setup(const LoadedModel& lm) {
           {"sense", m.sense() == mdp::Sense::cost ? "cost" : "reward"}};
 }
 
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // value-iteration
 
-void run_value_iteration(const DpArgs& a) {
+Narration narrate_value_iteration(const ValueIterationWalkthroughOptions& a) {
   const LoadedModel lm = load_small_model(a);
   const mdp::Mdp& m = lm.mdp;
   mdp::SolveOptions so;
@@ -255,11 +255,13 @@ void run_value_iteration(const DpArgs& a) {
               {"upper", values_json(m, sol.upper)},
               {"error_bound", sol.error_bound},
               {"policy", policy_json(m, sol.policy)}};
-  emit(n, a.out);
+  return n;
 }
 
 // ---------------------------------------------------------------------------------------------
 // policy-iteration
+
+namespace {
 
 // "0.19·v(high) − 0.09·v(low) = 2"
 std::string equation_text(const mdp::Mdp& m, const mdp::LinearEquation& e) {
@@ -285,7 +287,9 @@ std::string bellman_equation_text(const mdp::Mdp& m, const mdp::LinearEquation& 
                      sum);
 }
 
-void run_policy_iteration(const DpArgs& a) {
+}  // namespace
+
+Narration narrate_policy_iteration(const PolicyIterationWalkthroughOptions& a) {
   const LoadedModel lm = load_small_model(a);
   const mdp::Mdp& m = lm.mdp;
   mdp::SolveOptions so;
@@ -396,46 +400,46 @@ void run_policy_iteration(const DpArgs& a) {
   n.result = {{"iterations", sol.iterations},       {"lower", values_json(m, sol.lower)},
               {"value", values_json(m, sol.value)}, {"upper", values_json(m, sol.upper)},
               {"error_bound", sol.error_bound},     {"policy", policy_json(m, sol.policy)}};
-  emit(n, a.out);
+  return n;
 }
 
-CLI::App* add_dp(CLI::App& parent, const char* name, const char* description,
-                 std::shared_ptr<DpArgs> args) {
-  auto* cmd = parent.add_subcommand(name, description);
-  add_model_options(cmd, args->model);
-  cmd->add_option("--epsilon", args->epsilon,
-                  "The target: values within ε of V*, an ε-optimal policy")
-      ->default_val(1e-6)
-      ->check(CLI::PositiveNumber);
-  add_narration_options(cmd, args->out);
-  return cmd;
+namespace {
+
+std::vector<WalkthroughOption> declare_dp(DpWalkthroughOptions& o) {
+  return {{"--model", "", ModelSourceField{&o.model, kDpDefaultProblem}},
+          {"--epsilon", "The target: values within ε of V*, an ε-optimal policy", &o.epsilon, true,
+           OptionBound::positive}};
+}
+
+std::vector<WalkthroughOption> declare_value_iteration(ValueIterationWalkthroughOptions& o) {
+  return declare_dp(o);
+}
+
+std::vector<WalkthroughOption> declare_policy_iteration(PolicyIterationWalkthroughOptions& o) {
+  return declare_dp(o);
 }
 
 }  // namespace
 
-void add_value_iteration_walkthrough(CLI::App& parent) {
-  auto args = std::make_shared<DpArgs>();
-  auto* cmd = add_dp(parent, "value-iteration",
-                     "Value iteration with every Bellman backup written out, sweep by sweep, to "
-                     "the certified bound (default: the recycling robot)",
-                     args);
-  cmd->footer(
+WalkthroughInfo value_iteration_walkthrough() {
+  return make_walkthrough(
+      "value-iteration",
+      "Value iteration with every Bellman backup written out, sweep by sweep, to the certified "
+      "bound (default: the recycling robot)",
       "The model is --problem NAME[:k=v,...] or --model FILE, discounted, with at most 50 "
       "states; the default is the recycling robot (Sutton & Barto Example 3.3) with its "
-      "defaults α 0.9, β 0.6, r_search 2, r_wait 1, r_rescue −3, γ 0.9.");
-  cmd->callback([args] { run_value_iteration(*args); });
+      "defaults α 0.9, β 0.6, r_search 2, r_wait 1, r_rescue −3, γ 0.9.",
+      &declare_value_iteration, &narrate_value_iteration);
 }
 
-void add_policy_iteration_walkthrough(CLI::App& parent) {
-  auto args = std::make_shared<DpArgs>();
-  auto* cmd = add_dp(parent, "policy-iteration",
-                     "Policy iteration with each evaluation's linear system and each "
-                     "improvement's backups written out (default: the recycling robot)",
-                     args);
-  cmd->footer(
+WalkthroughInfo policy_iteration_walkthrough() {
+  return make_walkthrough(
+      "policy-iteration",
+      "Policy iteration with each evaluation's linear system and each improvement's backups "
+      "written out (default: the recycling robot)",
       "The model is --problem NAME[:k=v,...] or --model FILE, discounted, with at most 50 "
-      "states; the default is the recycling robot with its defaults.");
-  cmd->callback([args] { run_policy_iteration(*args); });
+      "states; the default is the recycling robot with its defaults.",
+      &declare_policy_iteration, &narrate_policy_iteration);
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab

@@ -1,6 +1,8 @@
-// `mdplab walkthrough sarsa-vs-q`: one episode of Sarsa and one of Q-learning on the cliff walk,
+// The sarsa-vs-q walkthrough: one episode of Sarsa and one of Q-learning on the cliff walk,
 // step by step with both targets, then the greedy paths each learns (S&B Example 6.6,
 // Figure 6.4). The steps are the real learners' (mdp/learn/control_trace.hpp).
+
+#include "mdp/lab/walkthrough_control.hpp"
 
 #include <fmt/format.h>
 
@@ -11,31 +13,21 @@
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/format.hpp"
+#include "mdp/lab/model_source.hpp"
+#include "mdp/lab/render.hpp"
 #include "mdp/learn/control_trace.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/lab/render.hpp"
-#include "walkthrough.hpp"
 
-namespace mdplab {
+namespace mdp::lab {
 
 namespace {
 
 // Episodes end at the goal; this only guards a walk that never finds it.
 constexpr std::int64_t kEpisodeLimit = 10'000;
 
-struct ControlArgs {
-  std::string problem = "cliff-walk";
-  double alpha = 0.5;
-  double epsilon = 0.1;
-  std::string narrate = "auto";
-  std::int64_t episodes = 500;
-  int runs = 10;
-  std::uint64_t seed = 0;
-  NarrationOptions out;
-};
-
-mdp::LearnerConfig config_for(const std::string& algo, const ControlArgs& a) {
+mdp::LearnerConfig config_for(const std::string& algo, const SarsaVsQWalkthroughOptions& a) {
   mdp::LearnerConfig c;
   c.algorithm = algo;
   c.alpha = mdp::StepSize::constant(a.alpha);
@@ -190,11 +182,11 @@ std::string path_summary(const mdp::Mdp& m, const mdp::GreedyPath& p) {
 // The learned values, with arrows only along the greedy path from the start.
 std::string path_drawing(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
                          const std::vector<double>& v, const mdp::GreedyPath& p,
-                         const std::string& title) {
+                         const std::string& title, const RenderStyle& style) {
   std::vector<std::vector<mdp::RowIndex>> arrows(static_cast<std::size_t>(m.num_states()));
   for (std::size_t i = 0; i < p.rows.size(); ++i)
     arrows[static_cast<std::size_t>(p.states[i])].push_back(p.rows[i]);
-  return render_grid(m, g, v, arrows, detect_render_style(), title);
+  return render_grid(m, g, v, arrows, style, title);
 }
 
 // The default episode to narrate: once both learners follow their learned paths (from episode
@@ -202,7 +194,7 @@ std::string path_drawing(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
 // the exploratory step off the edge that its optimal path risks and Sarsa's avoids. The last
 // training episode if that never happens.
 std::int64_t auto_episode(const mdp::MdpEnvironment& proto, const mdp::LearnerConfig& c,
-                          const ControlArgs& a, double worst) {
+                          const SarsaVsQWalkthroughOptions& a, double worst) {
   constexpr std::int64_t kSettled = 100;
   auto env = proto.clone();
   auto learner = mdp::make_learner(c, *env);
@@ -220,14 +212,31 @@ std::int64_t auto_episode(const mdp::MdpEnvironment& proto, const mdp::LearnerCo
   return a.episodes;
 }
 
-void run_sarsa_vs_q(const ControlArgs& a) {
+}  // namespace
+
+std::int64_t parse_narrated_episode(const std::string& text) {
+  if (text == "auto") return 0;
+  std::int64_t episode = 0;
+  std::size_t used = 0;
+  try {
+    episode = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || episode < 1)
+    throw mdp::InvalidArgument("--narrate: expected auto or an episode number ≥ 1, got '" + text +
+                               "'");
+  return episode;
+}
+
+Narration narrate_sarsa_vs_q(const SarsaVsQWalkthroughOptions& a) {
   if (!(a.alpha > 0.0 && a.alpha <= 1.0))
     throw mdp::InvalidArgument("--alpha must be in (0, 1], got " + wnum(a.alpha));
   if (!(a.epsilon >= 0.0 && a.epsilon <= 1.0))
     throw mdp::InvalidArgument("--epsilon must be in [0, 1], got " + wnum(a.epsilon));
-  ModelOptions mo;
-  mo.problem = a.problem;
-  const LoadedModel lm = load_model(mo);
+  ModelSource source;
+  source.problem = a.problem;
+  const LoadedModel lm = load_model(source);
   const mdp::Mdp& m = lm.mdp;
   const bool cliff = a.problem.rfind("cliff-walk", 0) == 0;
   const mdp::MdpEnvironment proto(m, kEpisodeLimit);
@@ -241,17 +250,15 @@ void run_sarsa_vs_q(const ControlArgs& a) {
 
   double worst = 0.0;  // the worst reward of the task (the cliff's −100)
   for (double r : m.rewards()) worst = std::min(worst, r);
-  std::int64_t narrate = 0;
-  if (a.narrate != "auto") {
-    std::size_t used = 0;
-    try {
-      narrate = std::stoll(a.narrate, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != a.narrate.size() || narrate < 1)
-      throw mdp::InvalidArgument("--narrate: expected auto or an episode number ≥ 1, got '" +
-                                 a.narrate + "'");
+  if (a.episodes < 1)
+    throw mdp::InvalidArgument(fmt::format("--episodes must be positive, got {}", a.episodes));
+  if (a.runs < 1)
+    throw mdp::InvalidArgument(fmt::format("--runs must be positive, got {}", a.runs));
+  if (a.narrate_episode < 0)
+    throw mdp::InvalidArgument(fmt::format(
+        "--narrate: expected auto or an episode number ≥ 1, got {}", a.narrate_episode));
+  std::int64_t narrate = a.narrate_episode;
+  if (narrate > 0) {
     if (narrate > a.episodes)
       throw mdp::InvalidArgument(fmt::format(
           "--narrate {} is beyond the {} training episodes (--episodes)", narrate, a.episodes));
@@ -330,10 +337,10 @@ void run_sarsa_vs_q(const ControlArgs& a) {
     c += fmt::format("{} — majority greedy path of the {} runs: {}\n", l.title, a.runs,
                      path_summary(m, l.majority));
     if (lm.grid)
-      c +=
-          "\n" +
-          path_drawing(m, *lm.grid, l.v, l.path, fmt::format("{}'s greedy path (run 1)", l.title)) +
-          "\n";
+      c += "\n" +
+           path_drawing(m, *lm.grid, l.v, l.path, fmt::format("{}'s greedy path (run 1)", l.title),
+                        a.style) +
+           "\n";
   }
   if (cliff)
     c += "Why Sarsa learns the safe path: its target uses the action it actually takes next, and\n"
@@ -355,41 +362,43 @@ void run_sarsa_vs_q(const ControlArgs& a) {
   res["optimal_value_from_start"] = exact.value[static_cast<std::size_t>(start)];
   res["start"] = m.state_name(start);
   n.result = res;
-  emit(n, a.out);
+  return n;
+}
+
+namespace {
+
+std::vector<WalkthroughOption> declare_sarsa_vs_q(SarsaVsQWalkthroughOptions& o) {
+  return {
+      {"--problem,-p",
+       "The task (an episodic problem of the library; the explanation is the cliff's)", &o.problem},
+      {"--alpha", "Step size α", &o.alpha},
+      {"--epsilon", "ε of the ε-greedy behaviour", &o.epsilon},
+      {"--narrate",
+       "Which episode of run 1 to narrate: a number (1 = the first, from zero values), or auto "
+       "— from episode 100 on, the first in which Q-learning steps off the cliff (the task's "
+       "worst reward)",
+       ParsedField{
+           [&o](const std::string& text) { o.narrate_episode = parse_narrated_episode(text); },
+           "auto"}},
+      {"--episodes", "Training episodes per run", &o.episodes, true, OptionBound::positive},
+      {"--runs,-r", "Independent runs for the majority path and the mean return", &o.runs, true,
+       OptionBound::positive},
+      {"--seed,-s", "The seed: run i draws from Rng(seed, i)", &o.seed},
+      {"", "", &o.style},
+  };
 }
 
 }  // namespace
 
-void add_sarsa_vs_q_walkthrough(CLI::App& parent) {
-  auto a = std::make_shared<ControlArgs>();
-  auto* cmd = parent.add_subcommand(
+WalkthroughInfo sarsa_vs_q_walkthrough() {
+  return make_walkthrough(
       "sarsa-vs-q",
       "One Sarsa and one Q-learning episode on the cliff walk with both targets at every step, "
-      "then the greedy paths each learns");
-  cmd->add_option("--problem,-p", a->problem,
-                  "The task (an episodic problem of the library; the explanation is the cliff's)")
-      ->default_str("cliff-walk");
-  cmd->add_option("--alpha", a->alpha, "Step size α")->default_val(0.5);
-  cmd->add_option("--epsilon", a->epsilon, "ε of the ε-greedy behaviour")->default_val(0.1);
-  cmd->add_option("--narrate", a->narrate,
-                  "Which episode of run 1 to narrate: a number (1 = the first, from zero values), "
-                  "or auto — from episode 100 on, the first in which Q-learning steps off the "
-                  "cliff (the task's worst reward)")
-      ->default_str("auto");
-  cmd->add_option("--episodes", a->episodes, "Training episodes per run")
-      ->default_val(500)
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--runs,-r", a->runs,
-                  "Independent runs for the majority path and the mean return")
-      ->default_val(10)
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed,-s", a->seed, "The seed: run i draws from Rng(seed, i)")->default_val(0);
-  add_narration_options(cmd, a->out);
-  cmd->footer(
+      "then the greedy paths each learns",
       "Defaults are the book's: α 0.5, ε 0.1, 500 episodes. Run 1 is narrated and then trained "
       "on; it is the same run as run 1 of the experiment (checked). --steps K shows the first K "
-      "steps of each narrated episode.");
-  cmd->callback([a] { run_sarsa_vs_q(*a); });
+      "steps of each narrated episode.",
+      &declare_sarsa_vs_q, &narrate_sarsa_vs_q);
 }
 
-}  // namespace mdplab
+}  // namespace mdp::lab
