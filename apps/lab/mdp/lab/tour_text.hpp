@@ -1,6 +1,6 @@
 #pragma once
 // Text helpers shared by the sections of `mdplab tour`: terminal styling, word wrapping and
-// indentation (the tour's sections live in cmd_tour.cpp and tour_pendulum.cpp).
+// indentation (the tour's sections live in tour.cpp and tour_pendulum.cpp).
 
 #include <algorithm>
 #include <string>
