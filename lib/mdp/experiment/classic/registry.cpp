@@ -87,9 +87,10 @@ int resolve_runs(const RunOptions& options, int default_runs, std::string_view n
         "the number of runs must be positive, got " + std::to_string(*options.runs),
         {OptionField::runs});
   if (default_runs == 0)
-    throw InvalidArgument("experiment '" + std::string(name) +
-                              "' is exact dynamic programming: it has no runs (leave runs unset)",
-                          {OptionField::runs});
+    throw InvalidArgument(
+        "experiment '" + std::string(name) +
+            "' is exact dynamic programming: it has no runs, so runs must be left unset",
+        {OptionField::runs});
   return *options.runs;
 }
 
