@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mdp/lab/format.hpp"
+#include "mdp/lab/json_number.hpp"
 
 namespace mdp::lab {
 
@@ -17,10 +18,6 @@ namespace {
 
 std::string seconds_text(double s) {
   return std::isfinite(s) ? fmt::format("{:.2f} s", s) : "never";
-}
-
-nlohmann::json finite_or_null(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
 nlohmann::json flight_json(const mdp::problems::FlightResult& f, bool balance) {
@@ -275,9 +272,9 @@ std::string pendulum_result_text(const PendulumStudyResult& r, const PendulumStu
     rows.push_back({"approach", "simulator transitions", "episodes", "states", "nonzeros",
                     "solve s", "iterations", fmt::format("up {} s", num(flight_seconds)),
                     "mean |theta|"});
-    rows.push_back({"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled), "0",
-                    std::to_string(mb.states), std::to_string(mb.nonzeros),
-                    fmt::format("{:.3f}", mb.solution.seconds),
+    rows.push_back({"learned model + " + mdp::to_string(mb.solution.method),
+                    thousands(mb.transitions_sampled), "0", std::to_string(mb.states),
+                    std::to_string(mb.nonzeros), fmt::format("{:.3f}", mb.solution.seconds),
                     std::to_string(mb.solution.iterations), pct(f.success_rate),
                     fmt::format("{:.3f}", f.mean_abs_theta_last_10s)});
     // Training stops when the bar is reached, so a learner's numbers are those at the target.
@@ -307,8 +304,8 @@ std::string pendulum_result_text(const PendulumStudyResult& r, const PendulumStu
                     "solve s", "iterations", "reached upright", "median time to upright",
                     "reward per step"});
     rows.push_back(
-        {"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled), "0",
-         std::to_string(mb.states), std::to_string(mb.nonzeros),
+        {"learned model + " + mdp::to_string(mb.solution.method), thousands(mb.transitions_sampled),
+         "0", std::to_string(mb.states), std::to_string(mb.nonzeros),
          fmt::format("{:.3f}", mb.solution.seconds), std::to_string(mb.solution.iterations),
          fmt::format("{}/{}", f.reached_upright, f.flights), seconds_text(f.median_time_to_upright),
          fmt::format("{:.3f}", f.mean_reward_per_step)});

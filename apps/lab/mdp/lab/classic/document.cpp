@@ -7,18 +7,16 @@
 #include <sstream>
 
 #include "mdp/lab/format.hpp"
+#include "mdp/lab/json_number.hpp"
 #include "mdp/lab/svg_plot.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp::classic {
 
 using lab::csv_field;
+using lab::finite_or_null;
 
 namespace {
-
-nlohmann::json number_or_null(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-}
 
 std::string verdict(const Check& c) {
   if (c.inconclusive) return "inconclusive";
@@ -76,9 +74,9 @@ nlohmann::json result_json(const Result& r) {
                       {"kind", to_string(c.kind)},
                       {"published", c.published},
                       {"measured", c.measured},
-                      {"published_value", number_or_null(c.published_value)},
-                      {"measured_value", number_or_null(c.measured_value)},
-                      {"tolerance", number_or_null(c.tolerance)},
+                      {"published_value", finite_or_null(c.published_value)},
+                      {"measured_value", finite_or_null(c.measured_value)},
+                      {"tolerance", finite_or_null(c.tolerance)},
                       {"pass", c.pass ? nlohmann::json(*c.pass) : nlohmann::json(nullptr)},
                       {"inconclusive", c.inconclusive},
                       {"source", c.source},
@@ -103,9 +101,9 @@ nlohmann::json result_json(const Result& r) {
     for (const auto& c : p.curves) {
       nlohmann::json y = nlohmann::json::array(), lo = nlohmann::json::array(),
                      hi = nlohmann::json::array();
-      for (double v : c.y) y.push_back(number_or_null(v));
-      for (double v : c.lo) lo.push_back(number_or_null(v));
-      for (double v : c.hi) hi.push_back(number_or_null(v));
+      for (double v : c.y) y.push_back(finite_or_null(v));
+      for (double v : c.lo) lo.push_back(finite_or_null(v));
+      for (double v : c.hi) hi.push_back(finite_or_null(v));
       nlohmann::json cj{{"name", c.name}, {"x", c.x}, {"y", y}};
       if (!c.lo.empty()) cj["lo"] = lo, cj["hi"] = hi;
       curves.push_back(cj);
