@@ -143,10 +143,10 @@ void learner_throughput(benchmark::State& state, const std::string& problem,
   const std::int64_t chunk = 1'000'000;
   // Warm up (tables touched, episodes under way), then count the draws of one chunk exactly.
   for (std::int64_t done = 0; done < chunk;)
-    done += learner->run_episode(env, rng, chunk - done).length;
+    done += run_episode(*learner, env, rng, chunk - done).length;
   const mdp::Rng before = rng;
   std::int64_t counted = 0;
-  while (counted < chunk) counted += learner->run_episode(env, rng, chunk - counted).length;
+  while (counted < chunk) counted += run_episode(*learner, env, rng, chunk - counted).length;
   const double draws_per_step =
       static_cast<double>(draws_between(before, rng, 20 * static_cast<std::uint64_t>(chunk))) /
       static_cast<double>(counted);
@@ -156,7 +156,7 @@ void learner_throughput(benchmark::State& state, const std::string& problem,
   for (auto _ : state) {
     const double t0 = thread_seconds();
     std::int64_t done = 0;
-    while (done < chunk) done += learner->run_episode(env, rng, chunk - done).length;
+    while (done < chunk) done += run_episode(*learner, env, rng, chunk - done).length;
     seconds += thread_seconds() - t0;
     steps += done;
   }

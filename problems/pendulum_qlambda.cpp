@@ -59,7 +59,7 @@ QLambdaResult train_q_lambda(const PendulumTask& task, const QLambdaOptions& o,
   QLambdaResult res;
   Rng rng(o.seed, kTrainingStream + o.learner);
   for (std::int64_t e = 1; e <= o.max_episodes; ++e) {
-    const EpisodeStats st = learner->run_episode(env, rng);
+    const EpisodeStats st = run_episode(*learner, env, rng);
     res.episodes = e;
     res.transitions += st.length;
     if (observer && !observer(e, o.max_episodes)) {

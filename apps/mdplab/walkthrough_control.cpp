@@ -210,7 +210,7 @@ std::int64_t auto_episode(const mdp::MdpEnvironment& proto, const mdp::LearnerCo
   while (learner->episodes() < a.episodes) {
     const std::int64_t e = learner->episodes() + 1;
     if (e < kSettled) {
-      learner->run_episode(*env, rng);
+      mdp::run_episode(*learner, *env, rng);
       continue;
     }
     const mdp::ControlEpisodeTrace t = mdp::trace_control_episode(*learner, *env, rng);
@@ -293,10 +293,10 @@ void run_sarsa_vs_q(const ControlArgs& a) {
     auto env = proto.clone();
     auto learner = mdp::make_learner(c, *env);
     mdp::Rng rng(a.seed, 0);
-    while (learner->episodes() + 1 < narrate) learner->run_episode(*env, rng);
+    while (learner->episodes() + 1 < narrate) mdp::run_episode(*learner, *env, rng);
     const mdp::ControlEpisodeTrace trace = mdp::trace_control_episode(*learner, *env, rng);
     n.sections.push_back(narrate_episode(m, algo, title, trace, narrate, cliff ? worst : 1.0));
-    while (learner->episodes() < a.episodes) learner->run_episode(*env, rng);
+    while (learner->episodes() < a.episodes) mdp::run_episode(*learner, *env, rng);
 
     mdp::ExperimentOptions o;
     o.runs = a.runs;

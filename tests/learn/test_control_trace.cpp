@@ -33,7 +33,7 @@ TEST_CASE("control trace records every step of a cliff episode and its targets",
     auto learner = make_learner(cliff_config(algo), env);
     Rng rng(7, 0);
     // A few episodes first, so that the values differ and exploration shows.
-    for (int e = 0; e < 20; ++e) learner->run_episode(env, rng);
+    for (int e = 0; e < 20; ++e) run_episode(*learner, env, rng);
     const std::vector<double> before = learner->action_values();
     const ControlEpisodeTrace t = trace_control_episode(*learner, env, rng);
     INFO(algo);
@@ -94,7 +94,7 @@ TEST_CASE("the traced run is the experiment runner's run with the same seed",
     Rng rng(66, 0);
     const ControlEpisodeTrace t = trace_control_episode(*learner, *env, rng);
     CHECK(t.stats.total_reward == ref.runs[0].episode_return[0]);
-    while (learner->episodes() < 100) learner->run_episode(*env, rng);
+    while (learner->episodes() < 100) run_episode(*learner, *env, rng);
     CHECK(learner->action_values() == ref.runs[0].q);
   }
 }

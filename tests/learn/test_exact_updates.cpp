@@ -37,14 +37,14 @@ TEST_CASE("first-visit and every-visit Monte Carlo average the returns of the bo
   REQUIRE(env.state_names() == std::vector<std::string>{"A", "B", "terminal"});
   mdp::Rng rng(0);
   auto first = mdp::make_learner(prediction_config("mc-first-visit", env), env);
-  first->run_episode(env, rng);
+  run_episode(*first, env, rng);
   CHECK(first->state_values() == std::vector<double>{0.0, 2.0, 0.0});
 
   auto env2 = mdp::TrajectoryEnvironment::parse({"A,-2,B,+3,A,-2,B,+3,A,-2"});
   auto every = mdp::make_learner(prediction_config("mc-every-visit", env2), env2);
   std::vector<mdp::UpdateRecord> updates;
   every->set_update_observer([&](const mdp::UpdateRecord& u) { updates.push_back(u); });
-  every->run_episode(env2, rng);
+  run_episode(*every, env2, rng);
   CHECK(every->state_values()[0] == Approx(-1.0));
   CHECK(every->state_values()[1] == Approx(1.5));
   // The updates come backwards in time, with the sample-average step 1/N.
@@ -57,7 +57,7 @@ TEST_CASE("first-visit and every-visit Monte Carlo average the returns of the bo
   // then 0: −1 + 0.5·(0 + 1) = −0.5; B: 1 → 0.5, then 2: 0.5 + 0.75 = 1.25.
   auto env3 = mdp::TrajectoryEnvironment::parse({"A,-2,B,+3,A,-2,B,+3,A,-2"});
   auto constant = mdp::make_learner(prediction_config("mc-constant-alpha", env3), env3);
-  constant->run_episode(env3, rng);
+  run_episode(*constant, env3, rng);
   CHECK(constant->state_values()[0] == Approx(-0.5));
   CHECK(constant->state_values()[1] == Approx(1.25));
 }
@@ -71,7 +71,7 @@ TEST_CASE("TD(0) performs the book's updates one transition at a time", "[learn]
   std::vector<mdp::UpdateRecord> u;
   td->set_update_observer([&](const mdp::UpdateRecord& r) { u.push_back(r); });
   mdp::Rng rng(0);
-  const auto stats = td->run_episode(env, rng);
+  const auto stats = run_episode(*td, env, rng);
   CHECK(stats.length == 3);
   CHECK(stats.total_reward == 2.0);
   CHECK(stats.terminated);
@@ -92,10 +92,10 @@ TEST_CASE("n-step TD uses the n-step return and truncates it at the end", "[lear
   c.n = 2;
   auto td = mdp::make_learner(c, env);
   mdp::Rng rng(0);
-  td->run_episode(env, rng);
+  run_episode(*td, env, rng);
   CHECK(td->state_values() == std::vector<double>{2.0, 4.0, 4.0, 0.0});
   // A second pass now bootstraps: τ=0: G = 1 + 0.5·2 + 0.25·V(C)=4 → V(A) = 3.
-  td->run_episode(env, rng);
+  run_episode(*td, env, rng);
   CHECK(td->state_values()[0] == 3.0);
 }
 
@@ -137,7 +137,7 @@ TEST_CASE("true online TD(lambda) equals the online lambda-return algorithm", "[
       online.push_back(x);
     }
     w = online.back();
-    learner->run_episode(env, rng);
+    run_episode(*learner, env, rng);
     const auto v = learner->state_values();
     for (std::size_t s = 0; s < w.size(); ++s) CHECK(v[s] == Approx(w[s]).margin(1e-12));
   }
@@ -156,7 +156,7 @@ TEST_CASE("the one-step special cases coincide exactly with the one-step methods
     auto l = mdp::make_learner(c, env);
     auto e = env.clone();
     mdp::Rng rng(42);
-    for (int i = 0; i < 200; ++i) l->run_episode(*e, rng);
+    for (int i = 0; i < 200; ++i) run_episode(*l, *e, rng);
     return l->action_values().empty() ? l->state_values() : l->action_values();
   };
   mdp::LearnerConfig p;
@@ -212,11 +212,11 @@ TEST_CASE("Q-learning Sarsa and Expected Sarsa bootstrap from their own targets"
       c.initial_value = 10.0;
       auto l = mdp::make_learner(c, env);
       mdp::Rng rng(seed);
-      l->run_episode(env, rng);
+      run_episode(*l, env, rng);
       REQUIRE(l->action_values()[1] == 1.0);  // exit: the target is R = 1, no bootstrap
       std::vector<mdp::UpdateRecord> u;
       l->set_update_observer([&](const mdp::UpdateRecord& r) { u.push_back(r); });
-      l->run_episode(env, rng);
+      run_episode(*l, env, rng);
       if (u.size() < 2 || u[0].action != 0) continue;  // the second episode began with an exit
       ++checked;
       if (algo == "q-learning") CHECK(u[0].target == 10.0);

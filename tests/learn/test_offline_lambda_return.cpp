@@ -70,7 +70,7 @@ TEST_CASE("the offline lambda-return algorithm performs the updates of its defin
     const std::vector<std::vector<int>> states{{0, 1, 0, 2}, {1, 2, 1, 0, 2}};
     const std::vector<std::vector<double>> rewards{{1, -2, 0, 3}, {1, 0, 2, -1, 5}};
     for (int e = 0; e < 2; ++e) {
-      learner->run_episode(env, rng);
+      run_episode(*learner, env, rng);
       brute_force_episode(v, states[static_cast<std::size_t>(e)],
                           rewards[static_cast<std::size_t>(e)], alpha, lambda, gamma);
       const auto got = learner->state_values();
@@ -93,8 +93,8 @@ TEST_CASE("the offline lambda-return algorithm is offline TD(0) at 0 and constan
   auto lr = mdp::make_learner(config("offline-lambda-return", env1, 0.5, 1.0), env1);
   auto mc = mdp::make_learner(config("mc-constant-alpha", env2, 0.5, 0.9), env2);
   mdp::Rng r1(0), r2(0);
-  lr->run_episode(env1, r1);
-  mc->run_episode(env2, r2);
+  run_episode(*lr, env1, r1);
+  run_episode(*mc, env2, r2);
   CHECK(lr->state_values() == mc->state_values());
   // G_0 = 1 + 0.5·2 + 0.25·4 = 3, G_1 = 2 + 0.5·4 = 4, G_2 = 4, times α = 0.5.
   CHECK(lr->state_values() == std::vector<double>{1.5, 2.0, 2.0, 0.0});
@@ -102,7 +102,7 @@ TEST_CASE("the offline lambda-return algorithm is offline TD(0) at 0 and constan
   auto env3 = mdp::TrajectoryEnvironment::parse(episodes, 0.5);
   auto td = mdp::make_learner(config("offline-lambda-return", env3, 0.5, 0.0), env3);
   mdp::Rng r3(0);
-  td->run_episode(env3, r3);
+  run_episode(*td, env3, r3);
   CHECK(td->state_values() == std::vector<double>{0.5, 1.0, 2.0, 0.0});
 }
 
@@ -123,7 +123,7 @@ TEST_CASE("the offline lambda-return algorithm learns the 19-state walk's true v
   for (int run = 0; run < 8; ++run) {
     auto l = mdp::make_learner(c, env);
     mdp::Rng rng(7, static_cast<std::uint64_t>(run));
-    for (int e = 0; e < 3000; ++e) l->run_episode(env, rng);
+    for (int e = 0; e < 3000; ++e) run_episode(*l, env, rng);
     const auto v = l->state_values();
     for (std::size_t s = 0; s < v.size(); ++s) mean[s] += v[s] / 8;
   }

@@ -116,7 +116,7 @@ ExperimentResult run_experiment(const Environment& prototype, const LearnerConfi
       }
       if (stop.load(std::memory_order_relaxed)) break;
       const std::int64_t budget = step_mode ? o.steps - learner->steps() : 0;
-      const EpisodeStats e = learner->run_episode(*env, rng, budget);
+      const EpisodeStats e = run_episode(*learner, *env, rng, budget);
       rec.episode_return.push_back(e.total_reward);
       rec.episode_length.push_back(e.length);
       rec.truncated_episodes += e.truncated;

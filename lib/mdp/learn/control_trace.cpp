@@ -107,7 +107,7 @@ ControlEpisodeTrace trace_control_episode(Learner& learner, Environment& env, Rn
     steps.push_back(std::move(cs));
   });
   try {
-    trace.stats = learner.run_episode(rec, rng, max_steps);
+    trace.stats = run_episode(learner, rec, rng, max_steps);
   } catch (...) {
     learner.set_update_observer({});
     throw;

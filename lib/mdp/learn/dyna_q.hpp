@@ -20,10 +20,13 @@ class DynaQ final : public ControlLearner {
  public:
   /// A learner on `env`.
   DynaQ(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
 
   /// Number of state–action pairs in the model.
   std::int64_t model_size() const noexcept { return model_pairs_; }
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   struct Outcome {

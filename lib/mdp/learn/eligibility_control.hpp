@@ -13,10 +13,15 @@ class SarsaLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   SarsaLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  int next_action_ = -1;  // A', chosen in learn
 };
 
 /// Watkins's Q(λ) (`q-lambda`, S&B §12.10; the tabular algorithm of the first edition,
@@ -27,10 +32,15 @@ class WatkinsQLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   WatkinsQLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  int next_action_ = -1;  // A', chosen in learn
 };
 
 }  // namespace mdp

@@ -1,6 +1,7 @@
 #include "mdp/learn/learner.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "mdp/learn/dyna_q.hpp"
 #include "mdp/learn/eligibility_control.hpp"
@@ -121,6 +122,77 @@ Learner::Learner(const Environment& env, LearnerConfig config, const AlgorithmIn
   if (info.needs_exploring_starts && !env.supports_reset_to())
     throw InvalidArgument(info.name + " needs exploring starts, which the environment '" +
                           env.name() + "' cannot provide (it has no reset_to)");
+}
+
+void Learner::start_episode(StateIndex s0) {
+  if (phase_ != Phase::idle)
+    throw std::logic_error(info_->name + ": start_episode while an episode is under way");
+  if (s0 < 0 || s0 >= layout_.num_states() || layout_.size(s0) == 0)
+    throw InvalidArgument(info_->name + ": an episode must start in a non-terminal state, got " +
+                          std::to_string(s0));
+  t_ = 0;
+  state_ = s0;
+  action_ = -1;
+  terminated_ = false;
+  phase_ = Phase::choosing;
+  begin(s0);
+}
+
+int Learner::act(Rng& rng) {
+  if (phase_ != Phase::choosing)
+    throw std::logic_error(info_->name + (phase_ == Phase::acted
+                                              ? ": act twice without observe"
+                                              : ": act outside a running episode"));
+  action_ = choose(rng);
+  phase_ = Phase::acted;
+  return action_;
+}
+
+void Learner::observe(const Transition& t, Rng& rng) {
+  if (phase_ != Phase::acted) throw std::logic_error(info_->name + ": observe without act");
+  if (t.state != state_ || t.action != action_)
+    throw InvalidArgument(info_->name + ": the transition observed is not from the state and " +
+                          "action of the current step");
+  learn(t, rng);
+  ++t_;
+  terminated_ = t.terminated;
+  if (t.terminated || t.truncated) {
+    phase_ = Phase::over;
+  } else {
+    state_ = t.next;
+    phase_ = Phase::choosing;
+  }
+}
+
+void Learner::end_episode() {
+  if (phase_ == Phase::idle) throw std::logic_error(info_->name + ": end_episode without start");
+  if (t_ > 0) finish(terminated_);
+  ++episodes_;
+  steps_ += t_;
+  phase_ = Phase::idle;
+}
+
+EpisodeStats run_episode(Learner& learner, Environment& env, Rng& rng, std::int64_t max_steps) {
+  EpisodeStats stats;
+  const std::optional<StateIndex> start = learner.exploring_start(rng);
+  StateIndex s = start ? env.reset_to(*start, rng) : env.reset(rng);
+  learner.start_episode(s);
+  for (;;) {
+    const int a = learner.act(rng);
+    const StepResult r = env.step(a, rng);
+    stats.total_reward += r.reward;
+    ++stats.length;
+    const bool cut = !r.terminated && (r.truncated || (max_steps > 0 && stats.length >= max_steps));
+    learner.observe({s, a, r.reward, r.next, r.terminated, cut}, rng);
+    if (r.terminated || cut) {
+      stats.terminated = r.terminated;
+      stats.truncated = cut;
+      break;
+    }
+    s = r.next;
+  }
+  learner.end_episode();
+  return stats;
 }
 
 std::vector<int> Learner::greedy_actions() const {

@@ -117,11 +117,35 @@ struct UpdateRecord {
 /// Receives every update (when set). Called on the learner's thread.
 using UpdateObserver = std::function<void(const UpdateRecord&)>;
 
+/// One step of experience, as the caller saw it: S_t, A_t, R_{t+1}, S_{t+1}, and how the
+/// episode stands after it.
+struct Transition {
+  StateIndex state = 0;     ///< S_t, the state the learner chose its action in
+  int action = -1;          ///< A_t, the action position `Learner::act` returned
+  double reward = 0.0;      ///< R_{t+1}
+  StateIndex next = 0;      ///< S_{t+1}
+  bool terminated = false;  ///< S_{t+1} is terminal: nothing follows, its value is 0
+  bool truncated = false;   ///< the episode is cut here (not terminal): the tail is unknown
+};
+
 /// A model-free learner: sees only an `Environment` — never the transition probabilities.
 ///
-/// Each algorithm's `run_episode` is the inner loop of its pseudocode box in Sutton & Barto
-/// (2nd ed.), and cites it. Learners are single-threaded objects; parallel runs use one learner
-/// each (see `run_experiment`).
+/// A learner is driven a step at a time, so that the caller may own the loop (an interleaved
+/// runner, a script, a game's opponent):
+///
+///     if (auto s = learner.exploring_start(rng)) s0 = env.reset_to(*s, rng);  // mc-es only
+///     else s0 = env.reset(rng);
+///     learner.start_episode(s0);
+///     loop: a = learner.act(rng); r = env.step(a, rng);
+///           learner.observe({s, a, r.reward, r.next, r.terminated, cut}, rng);
+///     until terminated or cut;
+///     learner.end_episode();
+///
+/// `mdp::run_episode` is that loop, written once. Each algorithm's `choose`/`learn`/`finish`
+/// are the lines of its pseudocode box in Sutton & Barto (2nd ed.) and cite it; they draw from
+/// `rng` at the same points as the box (e.g. Sarsa chooses A' in `observe`, after the step, and
+/// `act` then returns it), so a seed gives the same episodes whoever owns the loop. Learners
+/// are single-threaded objects; parallel runs use one learner each (see `run_experiment`).
 class Learner {
  public:
   virtual ~Learner() = default;
@@ -137,10 +161,32 @@ class Learner {
   /// The discount γ in use.
   double gamma() const noexcept { return gamma_; }
 
-  /// Runs one episode on `env` (which must be the environment the learner was made for, or a
-  /// clone), learning as it goes. At most `max_steps` steps are taken (0 = no limit beyond the
-  /// environment's own); hitting that limit truncates the episode.
-  virtual EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) = 0;
+  /// Exploring starts (S&B §5.3): the state the next episode must start from, drawn by the
+  /// learner (with the action it will take there first), or nothing when the environment's own
+  /// start distribution is to be used. The caller starts the environment with
+  /// `Environment::reset_to` on it and passes the observation to `start_episode`.
+  virtual std::optional<StateIndex> exploring_start(Rng& rng) {
+    (void)rng;
+    return std::nullopt;
+  }
+  /// Starts an episode in state `s0` (the environment's first observation). Throws
+  /// `std::logic_error` if an episode is under way.
+  void start_episode(StateIndex s0);
+  /// The action position to take in the current state (once per step, before `observe`).
+  int act(Rng& rng);
+  /// Learns from the step just taken: `t.state` and `t.action` must be the current state and
+  /// the action `act` returned. After a terminated or truncated step only `end_episode` may
+  /// follow.
+  void observe(const Transition& t, Rng& rng);
+  /// Ends the episode (its end-of-episode updates: Monte Carlo returns, the n-step tails). An
+  /// episode ended before a terminated or truncated step is treated as truncated there.
+  void end_episode();
+  /// Whether an episode is under way (started and not ended).
+  bool in_episode() const noexcept { return phase_ != Phase::idle; }
+  /// The current state (valid in an episode).
+  StateIndex state() const noexcept { return state_; }
+  /// Steps observed in the current episode.
+  std::int64_t episode_steps() const noexcept { return t_; }
 
   /// V per state: the estimate (prediction) or max_a Q(s,a) (control); 0 in terminal states.
   virtual std::vector<double> state_values() const = 0;
@@ -152,7 +198,7 @@ class Learner {
 
   /// Episodes completed so far.
   std::int64_t episodes() const noexcept { return episodes_; }
-  /// Steps taken so far.
+  /// Steps of the completed episodes.
   std::int64_t steps() const noexcept { return steps_; }
   /// Sets (or clears, with an empty function) the update observer.
   void set_update_observer(UpdateObserver observer) { observer_ = std::move(observer); }
@@ -161,21 +207,23 @@ class Learner {
   /// Validates the common configuration against `info` and `env`.
   Learner(const Environment& env, LearnerConfig config, const AlgorithmInfo& info);
 
+  /// The pseudocode's "Initialize S" (state_ is S_0, t = 0).
+  virtual void begin(StateIndex s0) { (void)s0; }
+  /// The pseudocode's "Choose A from S" at step t = `episode_steps()` in `state()`.
+  virtual int choose(Rng& rng) = 0;
+  /// The pseudocode's lines after "Take action A, observe R, S'", for step t =
+  /// `episode_steps()` (not yet counted).
+  virtual void learn(const Transition& t, Rng& rng) = 0;
+  /// What the pseudocode does once the episode is over; `terminated` tells whether it reached a
+  /// terminal state (otherwise it was cut after `episode_steps()` steps).
+  virtual void finish(bool terminated) { (void)terminated; }
+
   /// Reports an update to the observer, if any.
   void notify(const UpdateRecord& r) const {
     if (observer_) observer_(r);
   }
   /// Whether an observer is set (to skip building records).
   bool observed() const noexcept { return static_cast<bool>(observer_); }
-  /// Counts a finished episode.
-  void finish_episode(const EpisodeStats& e) noexcept {
-    ++episodes_;
-    steps_ += e.length;
-  }
-  /// Whether an episode of `t` steps so far must stop because of the caller's limit.
-  static bool over_budget(std::int64_t t, std::int64_t max_steps) noexcept {
-    return max_steps > 0 && t >= max_steps;
-  }
 
   LearnerConfig config_;       ///< the configuration
   ActionLayout layout_;        ///< slot layout of the tables
@@ -183,10 +231,22 @@ class Learner {
   const AlgorithmInfo* info_;  ///< the catalogue entry
 
  private:
+  enum class Phase : char { idle, choosing, acted, over };
   UpdateObserver observer_;
   std::int64_t episodes_ = 0;
   std::int64_t steps_ = 0;
+  std::int64_t t_ = 0;         // steps observed in the current episode
+  StateIndex state_ = 0;       // S_t
+  int action_ = -1;            // A_t, once chosen
+  bool terminated_ = false;    // the episode reached a terminal state
+  Phase phase_ = Phase::idle;  // where the caller is in the step protocol
 };
+
+/// Runs one episode of `learner` on `env` (the environment the learner was made for, or a
+/// clone), learning as it goes: the loop of every pseudocode box, with the episode's
+/// bookkeeping. At most `max_steps` steps are taken (0 = no limit beyond the environment's
+/// own); hitting that limit truncates the episode.
+EpisodeStats run_episode(Learner& learner, Environment& env, Rng& rng, std::int64_t max_steps = 0);
 
 /// Makes the learner `config.algorithm` for `env`. Throws `InvalidArgument` for an unknown
 /// algorithm, a parameter out of its domain, a prediction algorithm without a valid policy, or

@@ -18,13 +18,19 @@ class MonteCarloControlBase : public ControlLearner {
   /// is its first visit in this episode.
   void record(StateIndex s, int a, double reward, double behaviour_probability);
   /// Clears the buffer for a new episode.
-  void start_episode();
+  void begin(StateIndex s0) override;
+  /// Records the step (with `behaviour_probability_` as b(A_t|S_t)).
+  void learn(const Transition& t, Rng& rng) override;
+  /// The backward pass of S&B §5.3 and §5.4: Q(S_t, A_t) ← the average of its first-visit
+  /// returns.
+  void average_first_visit_returns();
 
-  std::vector<StateIndex> states_;  ///< S_0 .. S_{T-1}
-  std::vector<int> actions_;        ///< A_0 .. A_{T-1}
-  std::vector<double> rewards_;     ///< R_1 .. R_T
-  std::vector<double> behaviour_;   ///< b(A_t|S_t) (off-policy only)
-  std::vector<char> first_;         ///< whether (S_t, A_t) is a first visit
+  std::vector<StateIndex> states_;      ///< S_0 .. S_{T-1}
+  std::vector<int> actions_;            ///< A_0 .. A_{T-1}
+  std::vector<double> rewards_;         ///< R_1 .. R_T
+  std::vector<double> behaviour_;       ///< b(A_t|S_t) (off-policy only)
+  std::vector<char> first_;             ///< whether (S_t, A_t) is a first visit
+  double behaviour_probability_ = 1.0;  ///< b(A_t|S_t) of the action just chosen
 
  private:
   std::vector<std::int64_t> stamp_;  // episode in which each slot was last visited
@@ -38,7 +44,14 @@ class MonteCarloExploringStarts final : public MonteCarloControlBase {
  public:
   /// A learner on `env` (which must support `reset_to`).
   MonteCarloExploringStarts(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  std::optional<StateIndex> exploring_start(Rng& rng) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void finish(bool terminated) override;
+
+ private:
+  int start_action_ = -1;  // A_0 of the exploring start, until taken
 };
 
 /// On-policy first-visit Monte Carlo control for ε-soft policies (`mc-on-policy`, S&B §5.4):
@@ -48,7 +61,10 @@ class OnPolicyMonteCarloControl final : public MonteCarloControlBase {
  public:
   /// A learner on `env`.
   OnPolicyMonteCarloControl(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void finish(bool terminated) override;
 };
 
 /// Off-policy Monte Carlo control (`mc-off-policy`, S&B §5.7): the behaviour b is the
@@ -60,7 +76,10 @@ class OffPolicyMonteCarloControl final : public MonteCarloControlBase {
  public:
   /// A learner on `env`.
   OffPolicyMonteCarloControl(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
   std::vector<double> c_;  // cumulative importance weights C(s,a)

@@ -22,39 +22,35 @@ MonteCarloPrediction::MonteCarloPrediction(const Environment& env, const Learner
       mode_(mode),
       stamp_(static_cast<std::size_t>(env.num_states()), -1) {}
 
-EpisodeStats MonteCarloPrediction::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
-  // S&B §5.1, "First-visit MC prediction, for estimating V ≈ v_π":
-  //   Generate an episode following π: S_0, A_0, R_1, S_1, A_1, R_2, ..., S_{T-1}, A_{T-1}, R_T
+// S&B §5.1, "First-visit MC prediction, for estimating V ≈ v_π":
+//   Generate an episode following π: S_0, A_0, R_1, S_1, A_1, R_2, ..., S_{T-1}, A_{T-1}, R_T
+//   (`begin`, `choose`, `learn`), then the backward pass over it (`finish`).
+
+void MonteCarloPrediction::begin(StateIndex) {
   states_.clear();
   rewards_.clear();
   first_.clear();
-  const std::int64_t episode = episodes();
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  for (;;) {
-    states_.push_back(s);
-    first_.push_back(stamp_[s] != episode);
-    stamp_[s] = episode;
-    const StepResult r = env.step(sample_policy(s, rng), rng);
-    rewards_.push_back(r.reward);
-    stats.total_reward += r.reward;
-    ++stats.length;
-    if (r.terminated) {
-      stats.terminated = true;
-      break;
-    }
-    if (r.truncated || over_budget(stats.length, max_steps)) {
-      stats.truncated = true;
-      break;
-    }
-    s = r.next;
-  }
+}
 
+int MonteCarloPrediction::choose(Rng& rng) {
+  return sample_policy(state(), rng);
+}
+
+void MonteCarloPrediction::learn(const Transition& r, Rng&) {
+  const StateIndex s = r.state;
+  states_.push_back(s);
+  first_.push_back(stamp_[s] != episodes());
+  stamp_[s] = episodes();
+  rewards_.push_back(r.reward);
+}
+
+void MonteCarloPrediction::finish(bool) {
   //   G ← 0
   //   Loop for each step of episode, t = T−1, T−2, ..., 0:
   //     G ← γG + R_{t+1}
   //     Unless S_t appears in S_0, S_1, ..., S_{t−1}:        (first-visit only)
   //       Append G to Returns(S_t); V(S_t) ← average(Returns(S_t))
+  const std::int64_t episode = episodes();
   double g = 0.0;
   for (auto t = static_cast<std::int64_t>(states_.size()) - 1; t >= 0; --t) {
     g = gamma_ * g + rewards_[t];
@@ -70,8 +66,6 @@ EpisodeStats MonteCarloPrediction::run_episode(Environment& env, Rng& rng, std::
     v_[st] += alpha * (g - before);
     if (observed()) notify({episode, t, st, -1, g, g - before, alpha, before, v_[st], false});
   }
-  finish_episode(stats);
-  return stats;
 }
 
 }  // namespace mdp

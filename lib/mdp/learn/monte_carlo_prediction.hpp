@@ -26,10 +26,14 @@ class MonteCarloPrediction final : public PredictionLearner {
   /// A learner of `config.policy` on `env`.
   MonteCarloPrediction(const Environment& env, const LearnerConfig& config, Mode mode);
 
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
-
   /// The number of returns averaged into V(s) so far.
   std::int64_t returns_count(StateIndex s) const noexcept { return visits_[s]; }
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
   Mode mode_;

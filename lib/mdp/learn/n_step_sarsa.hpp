@@ -14,12 +14,22 @@ class NStepSarsa final : public ControlLearner {
  public:
   /// A learner on `env`, n = `config.n`.
   NStepSarsa(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
-  std::vector<StateIndex> s_;  // S_t mod (n+1)
-  std::vector<int> a_;         // A_t mod (n+1)
-  std::vector<double> r_;      // R_t mod (n+1)
+  std::vector<StateIndex> s_;      // S_t mod (n+1)
+  std::vector<int> a_;             // A_t mod (n+1)
+  std::vector<double> r_;          // R_t mod (n+1)
+  double gamma_n_;                 // γ^n
+  std::int64_t end_ = 0;           // T, the length of the episode once known (else the maximum)
+  bool bootstrap_at_end_ = false;  // cut rather than terminated: the tail bootstraps
+
+  void update_at(std::int64_t tau);
 };
 
 }  // namespace mdp

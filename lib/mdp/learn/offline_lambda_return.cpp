@@ -5,30 +5,25 @@ namespace mdp {
 OfflineLambdaReturn::OfflineLambdaReturn(const Environment& env, const LearnerConfig& config)
     : PredictionLearner(env, config, algorithm_info("offline-lambda-return")) {}
 
-EpisodeStats OfflineLambdaReturn::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
-  // S&B §12.1: generate the episode S_0, R_1, S_1, …, R_T, S_T without changing V.
+// S&B §12.1: generate the episode S_0, R_1, S_1, …, R_T, S_T without changing V
+// (`begin`, `choose`, `learn`); then the updates of eq. 12.4 (`finish`).
+
+void OfflineLambdaReturn::begin(StateIndex s0) {
   states_.clear();
   rewards_.clear();
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  states_.push_back(s);
-  for (;;) {
-    const StepResult r = env.step(sample_policy(s, rng), rng);
-    rewards_.push_back(r.reward);
-    states_.push_back(r.next);
-    stats.total_reward += r.reward;
-    ++stats.length;
-    if (r.terminated) {
-      stats.terminated = true;
-      break;
-    }
-    if (r.truncated || over_budget(stats.length, max_steps)) {
-      stats.truncated = true;
-      break;
-    }
-    s = r.next;
-  }
+  states_.push_back(s0);
+}
 
+int OfflineLambdaReturn::choose(Rng& rng) {
+  return sample_policy(state(), rng);
+}
+
+void OfflineLambdaReturn::learn(const Transition& r, Rng&) {
+  rewards_.push_back(r.reward);
+  states_.push_back(r.next);
+}
+
+void OfflineLambdaReturn::finish(bool terminated) {
   // The λ-returns from the values the episode started with, backwards:
   //   G^λ_t = R_{t+1} + γ[(1−λ) V(S_{t+1}) + λ G^λ_{t+1}]
   // At the end the bootstrap is 0 for a terminal S_T (G^λ_{T−1} = R_T) and V(S_T) for a
@@ -36,7 +31,7 @@ EpisodeStats OfflineLambdaReturn::run_episode(Environment& env, Rng& rng, std::i
   const auto T = static_cast<std::int64_t>(rewards_.size());
   const double lambda = config_.lambda;
   targets_.resize(static_cast<std::size_t>(T));
-  double next_return = stats.terminated ? 0.0 : v_[states_[T]];  // G^λ_T
+  double next_return = terminated ? 0.0 : v_[states_[T]];  // G^λ_T
   for (std::int64_t t = T - 1; t >= 0; --t) {
     const StateIndex after = states_[t + 1];
     const double v_after = (t + 1 == T) ? next_return : v_[after];
@@ -55,8 +50,6 @@ EpisodeStats OfflineLambdaReturn::run_episode(Environment& env, Rng& rng, std::i
       notify(
           {episodes(), t, st, -1, targets_[t], targets_[t] - before, alpha, before, v_[st], false});
   }
-  finish_episode(stats);
-  return stats;
 }
 
 }  // namespace mdp

@@ -22,7 +22,12 @@ class OfflineLambdaReturn final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`, λ = `config.lambda`.
   OfflineLambdaReturn(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
   std::vector<StateIndex> states_;  // S_0 .. S_T (S_T: the state the episode ended in)

@@ -84,7 +84,7 @@ MonteCarloTrace trace_monte_carlo(const TrajectoryEnvironment& env, double alpha
       (t.episodes.at(static_cast<std::size_t>(u.episode)).*m.updates).push_back(u);
     });
     Rng rng(0);  // the replay draws nothing: every state has a single action
-    for (std::size_t e = 0; e < episodes.size(); ++e) learner->run_episode(*replay, rng);
+    for (std::size_t e = 0; e < episodes.size(); ++e) run_episode(*learner, *replay, rng);
     *m.value = learner->state_values();
   }
   return t;

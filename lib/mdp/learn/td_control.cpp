@@ -10,7 +10,7 @@ namespace mdp {
 Sarsa::Sarsa(const Environment& env, const LearnerConfig& config)
     : ControlLearner(env, config, algorithm_info("sarsa")) {}
 
-EpisodeStats Sarsa::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
+int Sarsa::choose(Rng& rng) {
   // S&B §6.4, "Sarsa (on-policy TD control) for estimating Q ≈ q*":
   //   Initialize S
   //   Choose A from S using policy derived from Q (e.g., ε-greedy)
@@ -20,34 +20,23 @@ EpisodeStats Sarsa::run_episode(Environment& env, Rng& rng, std::int64_t max_ste
   //     Q(S,A) ← Q(S,A) + α[R + γQ(S',A') − Q(S,A)]
   //     S ← S';  A ← A'
   //   until S is terminal
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  int a = behave(s, 0, rng);
-  for (;;) {
-    const StepResult r = env.step(a, rng);
-    stats.total_reward += r.reward;
-    ++stats.length;
-    const bool cut = !r.terminated && (r.truncated || over_budget(stats.length, max_steps));
-    int a_next = -1;
-    double target = r.reward;
-    if (!r.terminated) {
-      a_next = behave(r.next, stats.length, rng);
-      target += gamma_ * q_[slot(r.next, a_next)];
-    }
-    const std::int64_t k = slot(s, a);
-    const double before = q_[k], alpha = step_size(k);
-    q_[k] += alpha * (target - before);
-    report(stats.length - 1, s, a, target, alpha, before);
-    if (r.terminated || cut) {
-      stats.terminated = r.terminated;
-      stats.truncated = cut;
-      break;
-    }
-    s = r.next;
-    a = a_next;
+  // A is chosen before the loop; every later A is the A' of the previous step.
+  return episode_steps() == 0 ? behave(state(), 0, rng) : next_action_;
+}
+
+void Sarsa::learn(const Transition& r, Rng& rng) {
+  const std::int64_t t = episode_steps();
+  double target = r.reward;
+  next_action_ = -1;
+  if (!r.terminated) {
+    // A' is chosen even when the episode is cut here: it is the bootstrap of the cut tail.
+    next_action_ = behave(r.next, t + 1, rng);
+    target += gamma_ * q_[slot(r.next, next_action_)];
   }
-  finish_episode(stats);
-  return stats;
+  const std::int64_t k = slot(r.state, r.action);
+  const double before = q_[k], alpha = step_size(k);
+  q_[k] += alpha * (target - before);
+  report(t, r.state, r.action, target, alpha, before);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -56,7 +45,7 @@ EpisodeStats Sarsa::run_episode(Environment& env, Rng& rng, std::int64_t max_ste
 QLearning::QLearning(const Environment& env, const LearnerConfig& config)
     : ControlLearner(env, config, algorithm_info("q-learning")) {}
 
-EpisodeStats QLearning::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
+int QLearning::choose(Rng& rng) {
   // S&B §6.5, "Q-learning (off-policy TD control) for estimating π ≈ π*":
   //   Initialize S
   //   Loop for each step of episode:
@@ -65,30 +54,15 @@ EpisodeStats QLearning::run_episode(Environment& env, Rng& rng, std::int64_t max
   //     Q(S,A) ← Q(S,A) + α[R + γ max_a Q(S',a) − Q(S,A)]
   //     S ← S'
   //   until S is terminal
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  for (;;) {
-    const int a = behave(s, stats.length, rng);
-    const StepResult r = env.step(a, rng);
-    const double target = r.reward + gamma_ * max_bootstrap(r.next, r.terminated);
-    const std::int64_t k = slot(s, a);
-    const double before = q_[k], alpha = step_size(k);
-    q_[k] += alpha * (target - before);
-    report(stats.length, s, a, target, alpha, before);
-    stats.total_reward += r.reward;
-    ++stats.length;
-    if (r.terminated) {
-      stats.terminated = true;
-      break;
-    }
-    if (r.truncated || over_budget(stats.length, max_steps)) {
-      stats.truncated = true;
-      break;
-    }
-    s = r.next;
-  }
-  finish_episode(stats);
-  return stats;
+  return behave(state(), episode_steps(), rng);
+}
+
+void QLearning::learn(const Transition& r, Rng&) {
+  const double target = r.reward + gamma_ * max_bootstrap(r.next, r.terminated);
+  const std::int64_t k = slot(r.state, r.action);
+  const double before = q_[k], alpha = step_size(k);
+  q_[k] += alpha * (target - before);
+  report(episode_steps(), r.state, r.action, target, alpha, before);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -97,37 +71,22 @@ EpisodeStats QLearning::run_episode(Environment& env, Rng& rng, std::int64_t max
 ExpectedSarsa::ExpectedSarsa(const Environment& env, const LearnerConfig& config)
     : ControlLearner(env, config, algorithm_info("expected-sarsa")) {}
 
-EpisodeStats ExpectedSarsa::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
+int ExpectedSarsa::choose(Rng& rng) {
   // S&B §6.6: Q-learning's loop with the target of eq. 6.9,
   //   Q(S,A) ← Q(S,A) + α[R + γ Σ_a π(a|S')Q(S',a) − Q(S,A)]
   // where π is the behaviour policy at the next step.
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  for (;;) {
-    const int a = behave(s, stats.length, rng);
-    const StepResult r = env.step(a, rng);
-    double target = r.reward;
-    if (!r.terminated)
-      target += gamma_ * config_.exploration.expected_value(
-                             q(r.next), exploration_parameter(stats.length + 1));
-    const std::int64_t k = slot(s, a);
-    const double before = q_[k], alpha = step_size(k);
-    q_[k] += alpha * (target - before);
-    report(stats.length, s, a, target, alpha, before);
-    stats.total_reward += r.reward;
-    ++stats.length;
-    if (r.terminated) {
-      stats.terminated = true;
-      break;
-    }
-    if (r.truncated || over_budget(stats.length, max_steps)) {
-      stats.truncated = true;
-      break;
-    }
-    s = r.next;
-  }
-  finish_episode(stats);
-  return stats;
+  return behave(state(), episode_steps(), rng);
+}
+
+void ExpectedSarsa::learn(const Transition& r, Rng&) {
+  const std::int64_t t = episode_steps();
+  double target = r.reward;
+  if (!r.terminated)
+    target += gamma_ * config_.exploration.expected_value(q(r.next), exploration_parameter(t + 1));
+  const std::int64_t k = slot(r.state, r.action);
+  const double before = q_[k], alpha = step_size(k);
+  q_[k] += alpha * (target - before);
+  report(t, r.state, r.action, target, alpha, before);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -140,7 +99,7 @@ DoubleQLearning::DoubleQLearning(const Environment& env, const LearnerConfig& co
   sum_.resize(static_cast<std::size_t>(widest));
 }
 
-EpisodeStats DoubleQLearning::run_episode(Environment& env, Rng& rng, std::int64_t max_steps) {
+int DoubleQLearning::choose(Rng& rng) {
   // S&B §6.7, "Double Q-learning, for estimating Q1 ≈ Q2 ≈ q*":
   //   Initialize S
   //   Loop for each step of episode:
@@ -152,48 +111,34 @@ EpisodeStats DoubleQLearning::run_episode(Environment& env, Rng& rng, std::int64
   //       Q2(S,A) ← Q2(S,A) + α(R + γQ1(S', argmax_a Q2(S',a)) − Q2(S,A))
   //     S ← S'
   //   until S is terminal
-  EpisodeStats stats;
-  StateIndex s = env.reset(rng);
-  for (;;) {
-    const std::int64_t b = layout_.begin(s);
-    const int n = layout_.size(s);
-    for (int i = 0; i < n; ++i) sum_[i] = q_[b + i] + q2_[b + i];
-    const int a = config_.exploration.select(std::span<const double>(sum_.data(), n),
-                                             exploration_parameter(stats.length), rng);
-    const StepResult r = env.step(a, rng);
-    const bool first = rng.uniform() < 0.5;
-    std::vector<double>& upd = first ? q_ : q2_;
-    const std::vector<double>& other = first ? q2_ : q_;
-    double target = r.reward;
-    if (!r.terminated) {
-      const std::int64_t nb = layout_.begin(r.next);
-      const std::span<const double> row(upd.data() + nb,
-                                        static_cast<std::size_t>(layout_.size(r.next)));
-      target += gamma_ * other[nb + greedy_action(row, rng)];
-    }
-    const std::int64_t k = b + a;
-    std::vector<std::int64_t>& counts = first ? updates_ : updates2_;
-    const double alpha =
-        config_.alpha.needs_counts() ? config_.alpha(++counts[k]) : config_.alpha.parameter();
-    const double before = upd[k];
-    upd[k] += alpha * (target - before);
-    if (observed())
-      notify(
-          {episodes(), stats.length, s, a, target, target - before, alpha, before, upd[k], false});
-    stats.total_reward += r.reward;
-    ++stats.length;
-    if (r.terminated) {
-      stats.terminated = true;
-      break;
-    }
-    if (r.truncated || over_budget(stats.length, max_steps)) {
-      stats.truncated = true;
-      break;
-    }
-    s = r.next;
+  const StateIndex s = state();
+  const std::int64_t b = layout_.begin(s);
+  const int n = layout_.size(s);
+  for (int i = 0; i < n; ++i) sum_[i] = q_[b + i] + q2_[b + i];
+  return config_.exploration.select(std::span<const double>(sum_.data(), n),
+                                    exploration_parameter(episode_steps()), rng);
+}
+
+void DoubleQLearning::learn(const Transition& r, Rng& rng) {
+  const bool first = rng.uniform() < 0.5;
+  std::vector<double>& upd = first ? q_ : q2_;
+  const std::vector<double>& other = first ? q2_ : q_;
+  double target = r.reward;
+  if (!r.terminated) {
+    const std::int64_t nb = layout_.begin(r.next);
+    const std::span<const double> row(upd.data() + nb,
+                                      static_cast<std::size_t>(layout_.size(r.next)));
+    target += gamma_ * other[nb + greedy_action(row, rng)];
   }
-  finish_episode(stats);
-  return stats;
+  const std::int64_t k = slot(r.state, r.action);
+  std::vector<std::int64_t>& counts = first ? updates_ : updates2_;
+  const double alpha =
+      config_.alpha.needs_counts() ? config_.alpha(++counts[k]) : config_.alpha.parameter();
+  const double before = upd[k];
+  upd[k] += alpha * (target - before);
+  if (observed())
+    notify({episodes(), episode_steps(), r.state, r.action, target, target - before, alpha, before,
+            upd[k], false});
 }
 
 std::vector<double> DoubleQLearning::action_values() const {

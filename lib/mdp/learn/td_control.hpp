@@ -14,7 +14,13 @@ class Sarsa final : public ControlLearner {
  public:
   /// A learner on `env`.
   Sarsa(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+
+ private:
+  int next_action_ = -1;  // A', chosen in learn
 };
 
 /// Q-learning (`q-learning`, S&B §6.5, eq. 6.8):
@@ -24,7 +30,10 @@ class QLearning final : public ControlLearner {
  public:
   /// A learner on `env`.
   QLearning(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 };
 
 /// Expected Sarsa (`expected-sarsa`, S&B §6.6, eq. 6.9):
@@ -34,7 +43,10 @@ class ExpectedSarsa final : public ControlLearner {
  public:
   /// A learner on `env`.
   ExpectedSarsa(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 };
 
 /// Double Q-learning (`double-q`, S&B §6.7, eq. 6.10): two tables; the behaviour is ε-greedy in
@@ -45,9 +57,12 @@ class DoubleQLearning final : public ControlLearner {
  public:
   /// A learner on `env`.
   DoubleQLearning(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
   std::vector<double> action_values() const override;
   std::vector<double> state_values() const override;
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   std::vector<double> q2_;

@@ -14,7 +14,11 @@ class TdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`.
   TdLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
@@ -28,10 +32,15 @@ class TrueOnlineTdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`; throws `InvalidArgument` unless α is constant.
   TrueOnlineTdLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  double v_old_ = 0.0;  // V_old: V(S) of the previous step's S'
 };
 
 }  // namespace mdp

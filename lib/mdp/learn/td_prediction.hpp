@@ -11,11 +11,14 @@ class TdZero final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`.
   TdZero(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
 
   /// One TD(0) update from the transition (s, r, s'), as in the pseudocode's last line. Exposed
   /// so that a walkthrough can feed given transitions; returns the TD error δ.
   double update(StateIndex s, double reward, StateIndex next, bool terminated, std::int64_t t = 0);
+
+ protected:
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 };
 
 /// n-step TD prediction (`td-n`, S&B §7.1): the target is the n-step return
@@ -26,11 +29,21 @@ class NStepTd final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`, n = `config.n`.
   NStepTd(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
-  std::vector<StateIndex> s_;  // S_t mod (n+1)
-  std::vector<double> r_;      // R_t mod (n+1)
+  std::vector<StateIndex> s_;      // S_t mod (n+1)
+  std::vector<double> r_;          // R_t mod (n+1)
+  double gamma_n_;                 // γ^n
+  std::int64_t end_ = 0;           // T, the length of the episode once known (else the maximum)
+  bool bootstrap_at_end_ = false;  // cut rather than terminated: the tail bootstraps from V(S_T)
+
+  void update_at(std::int64_t tau);
 };
 
 }  // namespace mdp
