@@ -1,13 +1,13 @@
 #include "problems/registry.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 
 #include "mdp/model/error.hpp"
+#include "mdp/util/parameters.hpp"
 #include "problems/all.hpp"
 
 namespace mdp::problems {
@@ -37,54 +37,48 @@ std::string trim(std::string_view s) {
 
 }  // namespace
 
+namespace {
+
+// A problem's parameters as the declarations of the shared mechanism (mdp::ParameterSet), so
+// that problems and learners refuse unknown keys and bad values with the same code.
+std::vector<ParameterSpec> specs_of(const ProblemInfo& info) {
+  std::vector<ParameterSpec> specs;
+  specs.reserve(info.parameters.size());
+  for (const auto& p : info.parameters) specs.emplace_back(p.name, p.default_value, p.description);
+  return specs;
+}
+
+std::string owner_of(const ProblemInfo& info) {
+  return "problem '" + info.name + "'";
+}
+
+}  // namespace
+
 Parameters::Parameters(const ProblemInfo& info, std::map<std::string, std::string> values)
     : info_(&info), values_(std::move(values)) {
-  for (const auto& [key, value] : values_) {
-    const bool known = std::any_of(info.parameters.begin(), info.parameters.end(),
-                                   [&](const ParameterInfo& p) { return p.name == key; });
-    if (!known) {
-      std::string names;
-      for (const auto& p : info.parameters) names += (names.empty() ? "" : ", ") + p.name;
-      throw InvalidArgument("problem '" + info.name + "' has no parameter '" + key + "'" +
-                            (names.empty() ? " (it takes none)" : " (parameters: " + names + ")"));
-    }
-  }
+  const std::vector<ParameterSpec> specs = specs_of(info);
+  const ParameterSet validated(owner_of(info), specs, values_);  // refuses an undeclared key
+  (void)validated;
 }
 
 std::string Parameters::raw(std::string_view key) const {
-  if (auto it = values_.find(std::string(key)); it != values_.end()) return it->second;
-  for (const auto& p : info_->parameters)
-    if (p.name == key) return p.default_value;
-  throw InvalidArgument("problem '" + info_->name + "' reads undeclared parameter '" +
-                        std::string(key) + "'");
+  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  return ParameterSet(owner_of(*info_), specs, values_).text(key);
 }
 
 double Parameters::real(std::string_view key) const {
-  const std::string v = raw(key);
-  double x = 0.0;
-  const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || ptr != v.data() + v.size() || !std::isfinite(x))
-    throw InvalidArgument("problem '" + info_->name + "': parameter '" + std::string(key) +
-                          "' must be a number, got '" + v + "'");
-  return x;
+  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  return ParameterSet(owner_of(*info_), specs, values_).real(key);
 }
 
 long long Parameters::integer(std::string_view key) const {
-  const std::string v = raw(key);
-  long long x = 0;
-  const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || ptr != v.data() + v.size())
-    throw InvalidArgument("problem '" + info_->name + "': parameter '" + std::string(key) +
-                          "' must be an integer, got '" + v + "'");
-  return x;
+  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  return ParameterSet(owner_of(*info_), specs, values_).integer(key);
 }
 
 bool Parameters::boolean(std::string_view key) const {
-  const std::string v = raw(key);
-  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
-  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
-  throw InvalidArgument("problem '" + info_->name + "': parameter '" + std::string(key) +
-                        "' must be true or false, got '" + v + "'");
+  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  return ParameterSet(owner_of(*info_), specs, values_).boolean(key);
 }
 
 std::string Parameters::text(std::string_view key) const {
@@ -137,22 +131,8 @@ Problem make_problem(std::string_view spec) {
   const std::string name = trim(spec.substr(0, colon));
   const ProblemInfo& info = problem_info(name);
   std::map<std::string, std::string> values;
-  if (colon != std::string_view::npos) {
-    std::string_view rest = spec.substr(colon + 1);
-    while (!rest.empty()) {
-      const auto comma = rest.find(',');
-      const std::string_view item = rest.substr(0, comma);
-      const auto eq = item.find('=');
-      if (eq == std::string_view::npos)
-        throw InvalidArgument("problem '" + name + "': expected key=value, got '" +
-                              std::string(item) + "'");
-      const std::string key = trim(item.substr(0, eq));
-      if (!values.emplace(key, trim(item.substr(eq + 1))).second)
-        throw InvalidArgument("problem '" + name + "': parameter '" + key + "' is given twice");
-      if (comma == std::string_view::npos) break;
-      rest.remove_prefix(comma + 1);
-    }
-  }
+  if (colon != std::string_view::npos)
+    values = parse_parameter_list(owner_of(info), spec.substr(colon + 1));
   Parameters params(info, std::move(values));
   for (const auto& e : entries())
     if (e.info.name == name) return e.factory(params);

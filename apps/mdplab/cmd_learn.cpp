@@ -138,10 +138,24 @@ void add_learn_command(CLI::App& app) {
   cmd->add_flag("--no-reference", args->no_reference,
                 "Do not solve the model exactly (no errors are reported)");
   add_format_option(cmd, args->format);
-  cmd->footer(
-      "Learners see only sampled transitions (alias tables, O(1) per step); the exact solution "
-      "(policy evaluation for prediction, policy iteration for control) is computed separately "
-      "to report the errors. Output is identical for any --threads.");
+  // With --algo NAME, --help also lists that algorithm's parameters (its declarations): the
+  // option's value is bound before the help is printed.
+  cmd->footer([args]() -> std::string {
+    std::string text =
+        "Learners see only sampled transitions (alias tables, O(1) per step); the exact solution "
+        "(policy evaluation for prediction, policy iteration for control) is computed "
+        "separately to report the errors. Output is identical for any --threads.";
+    for (const auto& info : mdp::algorithms())
+      if (info.name == args->algo)
+        text += "\n\n" + info.name + " (" + info.title + ", Sutton & Barto " + info.section +
+                ") reads:\n" + learner_parameters_help(info) +
+                "Other hyper-parameter flags are refused for it.";
+    if (args->algo.empty())
+      text +=
+          "\n\nGive --algo NAME --help for that algorithm's parameters (or see `mdplab "
+          "learners`).";
+    return text;
+  });
   cmd->callback([args] { run_learn(*args); });
 }
 

@@ -10,6 +10,7 @@ void add_problems_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_learn_command(CLI::App& app);
+void add_learners_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_tour_command(CLI::App& app);
 void add_pendulum_command(CLI::App& app);

@@ -25,16 +25,16 @@ nlohmann::json number_or_null(double x) {
 std::string learner_parameters_text(const mdp::LearnerConfig& c, const mdp::AlgorithmInfo& info,
                                     bool optimistic) {
   std::vector<std::string> parts;
-  if (info.uses_alpha)
+  if (info.reads("alpha"))
     parts.push_back(c.alpha.describe(info.kind == mdp::LearnerKind::prediction ? "s" : "s,a"));
-  if (info.uses_exploration) parts.push_back(c.exploration.describe());
+  if (info.reads("exploration")) parts.push_back(c.exploration.describe());
   if (info.needs_exploring_starts) parts.push_back("exploring starts, then greedy");
-  if (info.uses_lambda) parts.push_back("λ = " + num(c.lambda));
-  if (info.uses_trace)
+  if (info.reads("lambda")) parts.push_back("λ = " + num(c.lambda));
+  if (info.reads("trace"))
     parts.push_back(c.trace == mdp::TraceKind::accumulating ? "accumulating traces"
                                                             : "replacing traces");
-  if (info.uses_n) parts.push_back("n = " + std::to_string(c.n));
-  if (info.uses_planning)
+  if (info.reads("n")) parts.push_back("n = " + std::to_string(c.n));
+  if (info.reads("planning"))
     parts.push_back(std::to_string(c.planning_steps) + " planning steps, " +
                     (c.dyna_model == mdp::DynaModel::last ? "last-outcome model"
                                                           : "sample model (observed frequencies)"));
@@ -67,8 +67,8 @@ nlohmann::json learn_json(const LearnReport& c) {
   j["max_episode_steps"] = c.env->max_episode_steps();
   nlohmann::json params;
   params["description"] = learner_parameters_text(*c.config, *c.info, c.optimistic);
-  if (c.info->uses_alpha) params["alpha"] = c.config->alpha.spec();
-  if (c.info->uses_exploration) {
+  if (c.info->reads("alpha")) params["alpha"] = c.config->alpha.spec();
+  if (c.info->reads("exploration")) {
     params["exploration"] = c.config->exploration.kind() == mdp::Exploration::Kind::softmax
                                 ? "softmax"
                                 : "epsilon-greedy";
@@ -76,12 +76,12 @@ nlohmann::json learn_json(const LearnReport& c) {
                                                                            : "epsilon"] =
         c.config->exploration.schedule().spec();
   }
-  if (c.info->uses_lambda) params["lambda"] = c.config->lambda;
-  if (c.info->uses_trace)
+  if (c.info->reads("lambda")) params["lambda"] = c.config->lambda;
+  if (c.info->reads("trace"))
     params["trace"] =
         c.config->trace == mdp::TraceKind::accumulating ? "accumulating" : "replacing";
-  if (c.info->uses_n) params["n"] = c.config->n;
-  if (c.info->uses_planning) {
+  if (c.info->reads("n")) params["n"] = c.config->n;
+  if (c.info->reads("planning")) {
     params["planning_steps"] = c.config->planning_steps;
     params["dyna_model"] = c.config->dyna_model == mdp::DynaModel::last ? "last" : "sample";
   }

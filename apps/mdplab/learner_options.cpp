@@ -10,74 +10,63 @@
 #include <limits>
 
 #include "cli.hpp"
+#include "mdp/learn/learner_parameters.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdplab {
 
-const std::vector<std::string>& learner_param_keys() {
-  static const std::vector<std::string> keys{
-      "alpha", "epsilon",  "exploration", "temperature", "lambda",
-      "n",     "planning", "trace",       "dyna-model",  "initial-value"};
-  return keys;
-}
-
 namespace {
 
-double parse_real(const std::string& key, const std::string& text) {
-  std::size_t pos = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != text.size())
-    throw mdp::InvalidArgument(key + ": expected a number, got '" + text + "'");
-  return v;
-}
-
-int parse_int(const std::string& key, const std::string& text) {
-  const double v = parse_real(key, text);
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw mdp::InvalidArgument(key + ": expected an integer, got '" + text + "'");
-  return static_cast<int>(v);
+// Every setting some learner declares, each once, in the order of the catalogue: what a
+// learner spec may set, validated by the declarations.
+const std::vector<mdp::ParameterSpec>& all_learner_parameters() {
+  static const std::vector<mdp::ParameterSpec> all = [] {
+    std::vector<mdp::ParameterSpec> v;
+    for (const auto& info : mdp::algorithms())
+      for (const auto& p : info.parameters)
+        if (!mdp::find_parameter(v, p.name)) v.push_back(p);
+    return v;
+  }();
+  return all;
 }
 
 }  // namespace
 
+const std::vector<std::string>& learner_param_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& p : all_learner_parameters()) k.push_back(p.name);
+    return k;
+  }();
+  return keys;
+}
+
 void set_learner_param(LearnerParams& p, const std::string& key, const std::string& value) {
-  auto choice = [&](std::initializer_list<const char*> allowed) {
-    for (const char* a : allowed)
-      if (value == a) return value;
-    std::string list;
-    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    throw mdp::InvalidArgument(key + " must be one of " + list + ", got '" + value + "'");
-  };
+  if (!mdp::find_parameter(all_learner_parameters(), key))
+    throw mdp::InvalidArgument("unknown learner parameter '" + key +
+                               "' (known: " + mdp::parameter_names(all_learner_parameters()) + ")");
+  // The declaration checks the value (its type, choices and domain).
+  const mdp::ParameterSet set("learner spec", all_learner_parameters(), {{key, value}});
   if (key == "alpha")
     p.alpha = value;
   else if (key == "epsilon")
     p.epsilon = value;
   else if (key == "exploration")
-    p.exploration = choice({"epsilon-greedy", "softmax"});
+    p.exploration = value;
   else if (key == "temperature")
     p.temperature = value;
   else if (key == "lambda")
-    p.lambda = parse_real(key, value);
+    p.lambda = set.real(key);
   else if (key == "n")
-    p.n = parse_int(key, value);
+    p.n = static_cast<int>(set.integer(key));
   else if (key == "planning")
-    p.planning = parse_int(key, value);
+    p.planning = static_cast<int>(set.integer(key));
   else if (key == "trace")
-    p.trace = choice({"accumulating", "replacing"});
+    p.trace = value;
   else if (key == "dyna-model")
-    p.dyna_model = choice({"last", "sample"});
+    p.dyna_model = value;
   else if (key == "initial-value")
-    p.initial_value = parse_real(key, value);
-  else {
-    std::string list;
-    for (const auto& k : learner_param_keys()) list += (list.empty() ? "" : ", ") + k;
-    throw mdp::InvalidArgument("unknown learner parameter '" + key + "' (known: " + list + ")");
-  }
+    p.initial_value = set.real(key);
 }
 
 GivenFlags LearnerOptions::given() const {
@@ -167,35 +156,36 @@ void add_learner_options(CLI::App* cmd, LearnerOptions& o) {
 }
 
 const std::vector<std::string>& learner_flags() {
-  static const std::vector<std::string> flags{
-      "--alpha",    "--epsilon",    "--exploration", "--temperature",   "--lambda", "--n",
-      "--planning", "--dyna-model", "--trace",       "--initial-value", "--policy"};
+  static const std::vector<std::string> flags = [] {
+    std::vector<std::string> f;
+    for (const auto& k : learner_param_keys()) f.push_back("--" + k);
+    f.push_back("--policy");
+    return f;
+  }();
   return flags;
 }
 
 std::optional<std::string> unused_reason(const mdp::AlgorithmInfo& info, const std::string& flag) {
   const bool prediction = info.kind == mdp::LearnerKind::prediction;
-  if (flag == "--alpha" && !info.uses_alpha)
+  if (flag == "--policy")
+    return prediction ? std::nullopt
+                      : std::optional<std::string>("a control method learns its own policy");
+  const std::string key = flag.substr(2);
+  if (info.reads(key)) return std::nullopt;
+  // Why, from the declarations: who reads it instead.
+  if (key == "alpha")
     return "it averages returns (α = 1/N)" +
-           std::string(info.name == "mc-first-visit" || info.name == "mc-every-visit"
-                           ? "; mc-constant-alpha takes a step size"
-                           : "");
-  if ((flag == "--epsilon" || flag == "--exploration" || flag == "--temperature") &&
-      !info.uses_exploration)
+           std::string(prediction ? "; mc-constant-alpha takes a step size" : "");
+  if (key == "epsilon" || key == "exploration" || key == "temperature")
     return std::string(prediction ? "a prediction method follows the given --policy"
                                   : "it explores by exploring starts and then acts greedily");
-  if (flag == "--lambda" && !info.uses_lambda)
-    return std::string(
-        "only offline-lambda-return, td-lambda, true-online-td-lambda, sarsa-lambda and q-lambda "
-        "do");
-  if (flag == "--n" && !info.uses_n) return std::string("only td-n and sarsa-n do");
-  if (flag == "--planning" && !info.uses_planning) return std::string("only dyna-q plans");
-  if (flag == "--dyna-model" && !info.uses_planning) return std::string("only dyna-q has a model");
-  if (flag == "--trace" && !info.uses_trace)
-    return std::string("only td-lambda, sarsa-lambda and q-lambda have a choice of traces");
-  if (flag == "--policy" && !prediction)
-    return std::string("a control method learns its own policy");
-  return std::nullopt;
+  std::vector<std::string> readers;
+  for (const auto& a : mdp::algorithms())
+    if (a.reads(key)) readers.push_back(a.name);
+  std::string list;
+  for (std::size_t i = 0; i < readers.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == readers.size() ? " and " : ", ") + readers[i];
+  return "only " + list + (readers.size() == 1 ? " does" : " do");
 }
 
 void check_used(const mdp::AlgorithmInfo& info, const LearnerParams& p, const GivenFlags& given) {
@@ -250,20 +240,26 @@ Training resolve_training(const std::string& source, const mdp::Mdp& m, const Le
 
 mdp::LearnerConfig make_config(const mdp::AlgorithmInfo& info, const mdp::Mdp& m,
                                const LearnerParams& p, bool steps_clock) {
-  mdp::LearnerConfig config;
-  config.algorithm = info.name;
-  config.alpha = mdp::StepSize::parse(p.alpha);
-  const auto clock = steps_clock ? mdp::ScheduleClock::steps : mdp::ScheduleClock::episodes;
-  config.exploration =
-      p.exploration == "softmax"
-          ? mdp::Exploration::softmax(mdp::Schedule::parse(p.temperature), clock)
-          : mdp::Exploration::epsilon_greedy(mdp::Schedule::parse(p.epsilon), clock);
-  config.lambda = p.lambda;
-  config.n = p.n;
-  config.planning_steps = p.planning;
-  config.dyna_model = p.dyna_model == "sample" ? mdp::DynaModel::sample : mdp::DynaModel::last;
-  config.trace = p.trace == "replacing" ? mdp::TraceKind::replacing : mdp::TraceKind::accumulating;
-  config.initial_value = m.sense() == mdp::Sense::cost ? -p.initial_value : p.initial_value;
+  // The settings the algorithm declares, as text; the library checks them against the
+  // declarations and builds the configuration.
+  const bool softmax = p.exploration == "softmax";
+  const mdp::ParameterValues all{
+      {"alpha", p.alpha},
+      {"exploration", p.exploration},
+      {softmax ? "temperature" : "epsilon", softmax ? p.temperature : p.epsilon},
+      {"lambda", fmt::format("{}", p.lambda)},
+      {"n", std::to_string(p.n)},
+      {"planning", std::to_string(p.planning)},
+      {"trace", p.trace},
+      {"dyna-model", p.dyna_model},
+      {"initial-value", fmt::format("{}", p.initial_value)}};
+  mdp::ParameterValues settings;
+  for (const auto& [k, v] : all)
+    if (info.reads(k)) settings.emplace(k, v);
+  mdp::LearnerConfig config = mdp::learner_config(
+      info, settings, steps_clock ? mdp::ScheduleClock::steps : mdp::ScheduleClock::episodes);
+  // The initial value is given in the user's terms: a cost model stores rewards negated.
+  if (m.sense() == mdp::Sense::cost) config.initial_value = -config.initial_value.value;
   return config;
 }
 

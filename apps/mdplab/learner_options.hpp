@@ -42,12 +42,11 @@ struct LearnerParams {
 using GivenFlags = std::set<std::string>;
 
 /// The names (without dashes) of the hyper-parameters a learner spec may set per learner
-/// (`sarsa:alpha=0.5,epsilon=0.05`): alpha, epsilon, exploration, temperature, lambda, n,
-/// planning, trace, dyna-model, initial-value.
+/// (`sarsa:alpha=0.5,epsilon=0.05`): every setting some learner declares, in catalogue order.
 const std::vector<std::string>& learner_param_keys();
 
-/// Sets hyper-parameter `key` (one of `learner_param_keys()`) from text; throws
-/// mdp::InvalidArgument for an unknown key or a malformed number.
+/// Sets hyper-parameter `key` (one of `learner_param_keys()`) from text, checked by its
+/// declaration; throws mdp::InvalidArgument for an unknown key or a bad value.
 void set_learner_param(LearnerParams& params, const std::string& key, const std::string& value);
 
 /// Every learner flag of `learn` and `compare` except the choice of algorithm.
@@ -75,10 +74,16 @@ struct LearnerOptions {
 /// --initial-value, --policy, --max-episode-steps).
 void add_learner_options(CLI::App* cmd, LearnerOptions& options);
 
-/// The hyper-parameter flags, in the order their checks run.
+/// The hyper-parameter flags (`--` and each of `learner_param_keys()`, then --policy), in the
+/// order their checks run.
 const std::vector<std::string>& learner_flags();
 
-/// Why algorithm `info` ignores hyper-parameter `flag` ("--lambda"), or nothing if it uses it.
+/// The parameters of `info` as `--help` lists them: one line each, flag, type, default and
+/// description (from the algorithm's declarations).
+std::string learner_parameters_help(const mdp::AlgorithmInfo& info);
+
+/// Why algorithm `info` ignores hyper-parameter `flag` ("--lambda"), or nothing if it declares
+/// it.
 std::optional<std::string> unused_reason(const mdp::AlgorithmInfo& info, const std::string& flag);
 
 /// Throws mdp::InvalidArgument when `given` holds a flag that `info` would ignore (saying

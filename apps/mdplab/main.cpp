@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   mdplab::add_export_command(app);
   mdplab::add_evaluate_command(app);
   mdplab::add_learn_command(app);
+  mdplab::add_learners_command(app);
   mdplab::add_compare_command(app);
   mdplab::add_tour_command(app);
   mdplab::add_pendulum_command(app);

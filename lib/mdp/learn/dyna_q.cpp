@@ -2,10 +2,27 @@
 
 #include <algorithm>
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
 
+const AlgorithmInfo& DynaQ::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "dyna-q",
+      .title = "Tabular Dyna-Q (planning with a learned model)",
+      .section = "§8.2",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::planning(), learner_parameter::dyna_model(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<DynaQ>,
+  };
+  return info;
+}
+
 DynaQ::DynaQ(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("dyna-q")),
+    : ControlLearner(env, config, algorithm()),
       model_(q_.size()),
       state_known_(static_cast<std::size_t>(env.num_states()), 0),
       taken_count_(static_cast<std::size_t>(env.num_states()), 0),

@@ -20,6 +20,8 @@ class DynaQ final : public ControlLearner {
  public:
   /// A learner on `env`.
   DynaQ(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
   /// Number of state–action pairs in the model.
   std::int64_t model_size() const noexcept { return model_pairs_; }

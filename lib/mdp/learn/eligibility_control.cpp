@@ -1,6 +1,38 @@
 #include "mdp/learn/eligibility_control.hpp"
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
+
+const AlgorithmInfo& SarsaLambda::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "sarsa-lambda",
+      .title = "Sarsa(λ)",
+      .section = "§12.7",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::lambda(), learner_parameter::trace(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<SarsaLambda>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& WatkinsQLambda::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "q-lambda",
+      .title = "Watkins's Q(λ)",
+      .section = "§12.10",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::lambda(), learner_parameter::trace(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<WatkinsQLambda>,
+  };
+  return info;
+}
 
 namespace {
 
@@ -18,8 +50,7 @@ void apply_trace(std::vector<double>& q, const EligibilityTrace& z, const StepSi
 }  // namespace
 
 SarsaLambda::SarsaLambda(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("sarsa-lambda")),
-      z_(q_.size(), config.trace_cutoff) {}
+    : ControlLearner(env, config, algorithm()), z_(q_.size(), config.trace_cutoff) {}
 
 // S&B §12.7, "Sarsa(λ) with binary features and linear function approximation" (tabular:
 // F(S,A) = {the slot of (S,A)}):
@@ -65,7 +96,7 @@ void SarsaLambda::learn(const Transition& r, Rng& rng) {
 }
 
 WatkinsQLambda::WatkinsQLambda(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("q-lambda")), z_(q_.size(), config.trace_cutoff) {}
+    : ControlLearner(env, config, algorithm()), z_(q_.size(), config.trace_cutoff) {}
 
 // Watkins's Q(λ), S&B §12.10 (tabular form: first edition, Figure 7.14):
 //   Initialize S, A;  z ← 0

@@ -13,6 +13,8 @@ class SarsaLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   SarsaLambda(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;
@@ -32,6 +34,8 @@ class WatkinsQLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   WatkinsQLambda(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;

@@ -16,79 +16,28 @@
 
 namespace mdp {
 
-namespace {
-
-AlgorithmInfo entry(std::string name, std::string title, std::string section, LearnerKind kind,
-                    std::string uses) {
-  AlgorithmInfo i;
-  i.name = std::move(name);
-  i.title = std::move(title);
-  i.section = std::move(section);
-  i.kind = kind;
-  // One letter per parameter read: E episodic only, a α, x exploration, l λ, n n, p planning,
-  // t trace kind, s exploring starts.
-  for (char c : uses) {
-    switch (c) {
-      case 'E':
-        i.episodic_only = true;
-        break;
-      case 'a':
-        i.uses_alpha = true;
-        break;
-      case 'x':
-        i.uses_exploration = true;
-        break;
-      case 'l':
-        i.uses_lambda = true;
-        break;
-      case 'n':
-        i.uses_n = true;
-        break;
-      case 'p':
-        i.uses_planning = true;
-        break;
-      case 't':
-        i.uses_trace = true;
-        break;
-      case 's':
-        i.needs_exploring_starts = true;
-        break;
-      default:
-        break;
-    }
-  }
-  return i;
-}
-
-}  // namespace
-
 const std::vector<AlgorithmInfo>& algorithms() {
-  using K = LearnerKind;
+  // One line per learner; each entry is defined beside its learner.
   static const std::vector<AlgorithmInfo> all{
-      entry("mc-first-visit", "First-visit Monte Carlo prediction", "§5.1", K::prediction, "E"),
-      entry("mc-every-visit", "Every-visit Monte Carlo prediction", "§5.1", K::prediction, "E"),
-      entry("mc-constant-alpha", "Constant-α Monte Carlo (every-visit, eq. 6.1)", "§6.1",
-            K::prediction, "Ea"),
-      entry("td0", "Tabular TD(0)", "§6.1", K::prediction, "a"),
-      entry("td-n", "n-step TD prediction", "§7.1", K::prediction, "an"),
-      entry("offline-lambda-return", "Offline λ-return algorithm (eq. 12.4)", "§12.1",
-            K::prediction, "Eal"),
-      entry("td-lambda", "TD(λ) with eligibility traces", "§12.2", K::prediction, "alt"),
-      entry("true-online-td-lambda", "True online TD(λ) (dutch traces)", "§12.5", K::prediction,
-            "al"),
-      entry("mc-es", "Monte Carlo with exploring starts", "§5.3", K::control, "Es"),
-      entry("mc-on-policy", "On-policy first-visit Monte Carlo control (ε-soft)", "§5.4",
-            K::control, "Ex"),
-      entry("mc-off-policy", "Off-policy Monte Carlo control (weighted importance sampling)",
-            "§5.7", K::control, "Ex"),
-      entry("sarsa", "Sarsa (on-policy TD control)", "§6.4", K::control, "ax"),
-      entry("expected-sarsa", "Expected Sarsa", "§6.6", K::control, "ax"),
-      entry("q-learning", "Q-learning (off-policy TD control)", "§6.5", K::control, "ax"),
-      entry("double-q", "Double Q-learning", "§6.7", K::control, "ax"),
-      entry("sarsa-n", "n-step Sarsa", "§7.2", K::control, "axn"),
-      entry("sarsa-lambda", "Sarsa(λ)", "§12.7", K::control, "axlt"),
-      entry("q-lambda", "Watkins's Q(λ)", "§12.10", K::control, "axlt"),
-      entry("dyna-q", "Tabular Dyna-Q (planning with a learned model)", "§8.2", K::control, "axp"),
+      MonteCarloPrediction::first_visit_algorithm(),
+      MonteCarloPrediction::every_visit_algorithm(),
+      MonteCarloPrediction::constant_alpha_algorithm(),
+      TdZero::algorithm(),
+      NStepTd::algorithm(),
+      OfflineLambdaReturn::algorithm(),
+      TdLambda::algorithm(),
+      TrueOnlineTdLambda::algorithm(),
+      MonteCarloExploringStarts::algorithm(),
+      OnPolicyMonteCarloControl::algorithm(),
+      OffPolicyMonteCarloControl::algorithm(),
+      Sarsa::algorithm(),
+      ExpectedSarsa::algorithm(),
+      QLearning::algorithm(),
+      DoubleQLearning::algorithm(),
+      NStepSarsa::algorithm(),
+      SarsaLambda::algorithm(),
+      WatkinsQLambda::algorithm(),
+      DynaQ::algorithm(),
   };
   return all;
 }
@@ -207,32 +156,7 @@ std::vector<int> Learner::greedy_actions() const {
 }
 
 std::unique_ptr<Learner> make_learner(const LearnerConfig& c, const Environment& env) {
-  const AlgorithmInfo& info = algorithm_info(c.algorithm);
-  const std::string& a = info.name;
-  if (a == "mc-first-visit")
-    return std::make_unique<MonteCarloPrediction>(env, c, MonteCarloPrediction::Mode::first_visit);
-  if (a == "mc-every-visit")
-    return std::make_unique<MonteCarloPrediction>(env, c, MonteCarloPrediction::Mode::every_visit);
-  if (a == "mc-constant-alpha")
-    return std::make_unique<MonteCarloPrediction>(env, c,
-                                                  MonteCarloPrediction::Mode::constant_alpha);
-  if (a == "td0") return std::make_unique<TdZero>(env, c);
-  if (a == "td-n") return std::make_unique<NStepTd>(env, c);
-  if (a == "offline-lambda-return") return std::make_unique<OfflineLambdaReturn>(env, c);
-  if (a == "td-lambda") return std::make_unique<TdLambda>(env, c);
-  if (a == "true-online-td-lambda") return std::make_unique<TrueOnlineTdLambda>(env, c);
-  if (a == "mc-es") return std::make_unique<MonteCarloExploringStarts>(env, c);
-  if (a == "mc-on-policy") return std::make_unique<OnPolicyMonteCarloControl>(env, c);
-  if (a == "mc-off-policy") return std::make_unique<OffPolicyMonteCarloControl>(env, c);
-  if (a == "sarsa") return std::make_unique<Sarsa>(env, c);
-  if (a == "expected-sarsa") return std::make_unique<ExpectedSarsa>(env, c);
-  if (a == "q-learning") return std::make_unique<QLearning>(env, c);
-  if (a == "double-q") return std::make_unique<DoubleQLearning>(env, c);
-  if (a == "sarsa-n") return std::make_unique<NStepSarsa>(env, c);
-  if (a == "sarsa-lambda") return std::make_unique<SarsaLambda>(env, c);
-  if (a == "q-lambda") return std::make_unique<WatkinsQLambda>(env, c);
-  if (a == "dyna-q") return std::make_unique<DynaQ>(env, c);
-  throw InvalidArgument("algorithm '" + a + "' has no implementation");  // unreachable
+  return algorithm_info(c.algorithm).make(env, c);
 }
 
 }  // namespace mdp

@@ -15,6 +15,7 @@
 #include "mdp/env/environment.hpp"
 #include "mdp/learn/exploration.hpp"
 #include "mdp/learn/schedule.hpp"
+#include "mdp/util/parameters.hpp"
 
 namespace mdp {
 
@@ -34,22 +35,37 @@ enum class DynaModel {
           ///< likelihood model P̂(s'|s,a), R̂(s,a,s'), which stays right when the task is stochastic
 };
 
-/// A learning algorithm's entry in the catalogue: its interface name, its textbook source, and
-/// which parameters it reads (the command line rejects flags an algorithm would ignore).
+class Learner;
+struct LearnerConfig;
+
+/// Makes a learner of one algorithm for an environment.
+using LearnerFactory =
+    std::function<std::unique_ptr<Learner>(const Environment& env, const LearnerConfig& config)>;
+
+/// A learning algorithm's entry in the catalogue: its interface name, its textbook source, the
+/// parameters it reads, and its factory. Each learner defines its entry in its own source file;
+/// `algorithms()` lists them.
 struct AlgorithmInfo {
   std::string name;     ///< the interface name (`q-learning`, `td-lambda`, …)
   std::string title;    ///< a human title ("Q-learning (off-policy TD control)")
   std::string section;  ///< Sutton & Barto 2nd ed. section of its pseudocode ("§6.5")
   LearnerKind kind = LearnerKind::control;  ///< prediction or control
   bool episodic_only = false;               ///< needs episodes that end (Monte Carlo methods)
-  bool uses_alpha = false;                  ///< reads `LearnerConfig::alpha`
-  bool uses_exploration = false;            ///< reads `LearnerConfig::exploration`
-  bool uses_lambda = false;                 ///< reads `LearnerConfig::lambda`
-  bool uses_n = false;                      ///< reads `LearnerConfig::n`
-  bool uses_planning = false;               ///< reads `LearnerConfig::planning_steps`
-  bool uses_trace = false;                  ///< reads `LearnerConfig::trace`
   bool needs_exploring_starts = false;      ///< needs `Environment::reset_to`
+  /// The settings it reads (see `learner_parameter`); any other key is refused.
+  std::vector<ParameterSpec> parameters;
+  /// Makes the learner.
+  LearnerFactory make;
+
+  /// Whether it reads setting `key` ("alpha", "lambda", …).
+  bool reads(std::string_view key) const { return find_parameter(parameters, key) != nullptr; }
 };
+
+/// The factory of learner class `L` (constructed from an environment and a configuration).
+template <class L>
+std::unique_ptr<Learner> make_learner_of(const Environment& env, const LearnerConfig& config) {
+  return std::make_unique<L>(env, config);
+}
 
 /// Every algorithm, in the order of the book.
 const std::vector<AlgorithmInfo>& algorithms();
@@ -57,8 +73,9 @@ const std::vector<AlgorithmInfo>& algorithms();
 /// The catalogue entry of `name`; throws `InvalidArgument` listing the known names if unknown.
 const AlgorithmInfo& algorithm_info(std::string_view name);
 
-/// Everything a learner needs besides the environment. Unused fields are ignored by algorithms
-/// that do not read them (see `AlgorithmInfo`).
+/// Everything a learner needs besides the environment. Fields an algorithm does not declare in
+/// `AlgorithmInfo::parameters` are ignored by it; `learner_config` builds one from checked
+/// `key=value` settings.
 struct LearnerConfig {
   /// The algorithm's interface name.
   std::string algorithm = "q-learning";

@@ -1,6 +1,50 @@
 #include "mdp/learn/monte_carlo_control.hpp"
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
+
+const AlgorithmInfo& MonteCarloExploringStarts::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-es",
+      .title = "Monte Carlo with exploring starts",
+      .section = "§5.3",
+      .kind = LearnerKind::control,
+      .episodic_only = true,
+      .needs_exploring_starts = true,
+      .parameters = {learner_parameter::initial_value()},
+      .make = make_learner_of<MonteCarloExploringStarts>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& OnPolicyMonteCarloControl::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-on-policy",
+      .title = "On-policy first-visit Monte Carlo control (ε-soft)",
+      .section = "§5.4",
+      .kind = LearnerKind::control,
+      .episodic_only = true,
+      .parameters = {learner_parameter::exploration(), learner_parameter::epsilon(),
+                     learner_parameter::temperature(), learner_parameter::initial_value()},
+      .make = make_learner_of<OnPolicyMonteCarloControl>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& OffPolicyMonteCarloControl::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-off-policy",
+      .title = "Off-policy Monte Carlo control (weighted importance sampling)",
+      .section = "§5.7",
+      .kind = LearnerKind::control,
+      .episodic_only = true,
+      .parameters = {learner_parameter::exploration(), learner_parameter::epsilon(),
+                     learner_parameter::temperature(), learner_parameter::initial_value()},
+      .make = make_learner_of<OffPolicyMonteCarloControl>,
+  };
+  return info;
+}
 
 MonteCarloControlBase::MonteCarloControlBase(const Environment& env, const LearnerConfig& config,
                                              const AlgorithmInfo& info)
@@ -50,7 +94,7 @@ void MonteCarloControlBase::record(StateIndex s, int a, double reward, double b)
 
 MonteCarloExploringStarts::MonteCarloExploringStarts(const Environment& env,
                                                      const LearnerConfig& config)
-    : MonteCarloControlBase(env, config, algorithm_info("mc-es")) {}
+    : MonteCarloControlBase(env, config, algorithm()) {}
 
 // S&B §5.3, "Monte Carlo ES (Exploring Starts), for estimating π ≈ π*":
 //   Choose S_0 ∈ S, A_0 ∈ A(S_0) randomly such that all pairs have probability > 0
@@ -89,7 +133,7 @@ void MonteCarloExploringStarts::finish(bool) {
 
 OnPolicyMonteCarloControl::OnPolicyMonteCarloControl(const Environment& env,
                                                      const LearnerConfig& config)
-    : MonteCarloControlBase(env, config, algorithm_info("mc-on-policy")) {}
+    : MonteCarloControlBase(env, config, algorithm()) {}
 
 // S&B §5.4, "On-policy first-visit MC control (for ε-soft policies), estimates π ≈ π*":
 //   Generate an episode following π: S_0, A_0, R_1, ..., S_{T−1}, A_{T−1}, R_T
@@ -115,7 +159,7 @@ void OnPolicyMonteCarloControl::finish(bool) {
 
 OffPolicyMonteCarloControl::OffPolicyMonteCarloControl(const Environment& env,
                                                        const LearnerConfig& config)
-    : MonteCarloControlBase(env, config, algorithm_info("mc-off-policy")), c_(q_.size(), 0.0) {}
+    : MonteCarloControlBase(env, config, algorithm()), c_(q_.size(), 0.0) {}
 
 // S&B §5.7, "Off-policy MC control, for estimating π ≈ π*":
 //   b ← any soft policy   (here: the configured exploration on the current Q)

@@ -44,6 +44,8 @@ class MonteCarloExploringStarts final : public MonteCarloControlBase {
  public:
   /// A learner on `env` (which must support `reset_to`).
   MonteCarloExploringStarts(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
   std::optional<StateIndex> exploring_start(Rng& rng) override;
 
  protected:
@@ -61,6 +63,8 @@ class OnPolicyMonteCarloControl final : public MonteCarloControlBase {
  public:
   /// A learner on `env`.
   OnPolicyMonteCarloControl(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   int choose(Rng& rng) override;
@@ -76,6 +80,8 @@ class OffPolicyMonteCarloControl final : public MonteCarloControlBase {
  public:
   /// A learner on `env`.
   OffPolicyMonteCarloControl(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   int choose(Rng& rng) override;

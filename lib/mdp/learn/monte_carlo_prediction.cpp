@@ -1,24 +1,71 @@
 #include "mdp/learn/monte_carlo_prediction.hpp"
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
 
+const AlgorithmInfo& MonteCarloPrediction::first_visit_algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-first-visit",
+      .title = "First-visit Monte Carlo prediction",
+      .section = "§5.1",
+      .kind = LearnerKind::prediction,
+      .episodic_only = true,
+      .parameters = {learner_parameter::initial_value()},
+      .make = [](const Environment& env, const LearnerConfig& config) -> std::unique_ptr<Learner> {
+        return std::make_unique<MonteCarloPrediction>(env, config, Mode::first_visit);
+      },
+  };
+  return info;
+}
+
+const AlgorithmInfo& MonteCarloPrediction::every_visit_algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-every-visit",
+      .title = "Every-visit Monte Carlo prediction",
+      .section = "§5.1",
+      .kind = LearnerKind::prediction,
+      .episodic_only = true,
+      .parameters = {learner_parameter::initial_value()},
+      .make = [](const Environment& env, const LearnerConfig& config) -> std::unique_ptr<Learner> {
+        return std::make_unique<MonteCarloPrediction>(env, config, Mode::every_visit);
+      },
+  };
+  return info;
+}
+
+const AlgorithmInfo& MonteCarloPrediction::constant_alpha_algorithm() {
+  static const AlgorithmInfo info{
+      .name = "mc-constant-alpha",
+      .title = "Constant-α Monte Carlo (every-visit, eq. 6.1)",
+      .section = "§6.1",
+      .kind = LearnerKind::prediction,
+      .episodic_only = true,
+      .parameters = {learner_parameter::alpha(), learner_parameter::initial_value()},
+      .make = [](const Environment& env, const LearnerConfig& config) -> std::unique_ptr<Learner> {
+        return std::make_unique<MonteCarloPrediction>(env, config, Mode::constant_alpha);
+      },
+  };
+  return info;
+}
+
 namespace {
-const char* name_of(MonteCarloPrediction::Mode m) {
+const AlgorithmInfo& info_of(MonteCarloPrediction::Mode m) {
   switch (m) {
-    case MonteCarloPrediction::Mode::first_visit:
-      return "mc-first-visit";
     case MonteCarloPrediction::Mode::every_visit:
-      return "mc-every-visit";
+      return MonteCarloPrediction::every_visit_algorithm();
     case MonteCarloPrediction::Mode::constant_alpha:
-      return "mc-constant-alpha";
+      return MonteCarloPrediction::constant_alpha_algorithm();
+    case MonteCarloPrediction::Mode::first_visit:
+      break;
   }
-  return "mc-first-visit";
+  return MonteCarloPrediction::first_visit_algorithm();
 }
 }  // namespace
 
 MonteCarloPrediction::MonteCarloPrediction(const Environment& env, const LearnerConfig& config,
                                            Mode mode)
-    : PredictionLearner(env, config, algorithm_info(name_of(mode))),
+    : PredictionLearner(env, config, info_of(mode)),
       mode_(mode),
       stamp_(static_cast<std::size_t>(env.num_states()), -1) {}
 

@@ -25,6 +25,12 @@ class MonteCarloPrediction final : public PredictionLearner {
 
   /// A learner of `config.policy` on `env`.
   MonteCarloPrediction(const Environment& env, const LearnerConfig& config, Mode mode);
+  /// The catalogue entries of the three modes (name, source, parameters, factory).
+  static const AlgorithmInfo& first_visit_algorithm();
+  /// See `first_visit_algorithm`.
+  static const AlgorithmInfo& every_visit_algorithm();
+  /// See `first_visit_algorithm`.
+  static const AlgorithmInfo& constant_alpha_algorithm();
 
   /// The number of returns averaged into V(s) so far.
   std::int64_t returns_count(StateIndex s) const noexcept { return visits_[s]; }

@@ -4,10 +4,26 @@
 #include <cmath>
 #include <limits>
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
 
+const AlgorithmInfo& NStepSarsa::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "sarsa-n",
+      .title = "n-step Sarsa",
+      .section = "§7.2",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::n(), learner_parameter::initial_value()},
+      .make = make_learner_of<NStepSarsa>,
+  };
+  return info;
+}
+
 NStepSarsa::NStepSarsa(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("sarsa-n")),
+    : ControlLearner(env, config, algorithm()),
       s_(static_cast<std::size_t>(config.n) + 1),
       a_(static_cast<std::size_t>(config.n) + 1),
       r_(static_cast<std::size_t>(config.n) + 1),

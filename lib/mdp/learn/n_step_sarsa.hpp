@@ -14,6 +14,8 @@ class NStepSarsa final : public ControlLearner {
  public:
   /// A learner on `env`, n = `config.n`.
   NStepSarsa(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;

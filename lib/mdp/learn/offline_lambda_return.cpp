@@ -1,9 +1,25 @@
 #include "mdp/learn/offline_lambda_return.hpp"
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
 
+const AlgorithmInfo& OfflineLambdaReturn::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "offline-lambda-return",
+      .title = "Offline λ-return algorithm (eq. 12.4)",
+      .section = "§12.1",
+      .kind = LearnerKind::prediction,
+      .episodic_only = true,
+      .parameters = {learner_parameter::alpha(), learner_parameter::lambda(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<OfflineLambdaReturn>,
+  };
+  return info;
+}
+
 OfflineLambdaReturn::OfflineLambdaReturn(const Environment& env, const LearnerConfig& config)
-    : PredictionLearner(env, config, algorithm_info("offline-lambda-return")) {}
+    : PredictionLearner(env, config, algorithm()) {}
 
 // S&B §12.1: generate the episode S_0, R_1, S_1, …, R_T, S_T without changing V
 // (`begin`, `choose`, `learn`); then the updates of eq. 12.4 (`finish`).

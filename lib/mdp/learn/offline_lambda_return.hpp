@@ -22,6 +22,8 @@ class OfflineLambdaReturn final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`, λ = `config.lambda`.
   OfflineLambdaReturn(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;

@@ -2,13 +2,71 @@
 
 #include <algorithm>
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
+
+const AlgorithmInfo& Sarsa::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "sarsa",
+      .title = "Sarsa (on-policy TD control)",
+      .section = "§6.4",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<Sarsa>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& QLearning::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "q-learning",
+      .title = "Q-learning (off-policy TD control)",
+      .section = "§6.5",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<QLearning>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& ExpectedSarsa::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "expected-sarsa",
+      .title = "Expected Sarsa",
+      .section = "§6.6",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<ExpectedSarsa>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& DoubleQLearning::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "double-q",
+      .title = "Double Q-learning",
+      .section = "§6.7",
+      .kind = LearnerKind::control,
+      .parameters = {learner_parameter::alpha(), learner_parameter::exploration(),
+                     learner_parameter::epsilon(), learner_parameter::temperature(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<DoubleQLearning>,
+  };
+  return info;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Sarsa
 
 Sarsa::Sarsa(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("sarsa")) {}
+    : ControlLearner(env, config, algorithm()) {}
 
 int Sarsa::choose(Rng& rng) {
   // S&B §6.4, "Sarsa (on-policy TD control) for estimating Q ≈ q*":
@@ -43,7 +101,7 @@ void Sarsa::learn(const Transition& r, Rng& rng) {
 // Q-learning
 
 QLearning::QLearning(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("q-learning")) {}
+    : ControlLearner(env, config, algorithm()) {}
 
 int QLearning::choose(Rng& rng) {
   // S&B §6.5, "Q-learning (off-policy TD control) for estimating π ≈ π*":
@@ -69,7 +127,7 @@ void QLearning::learn(const Transition& r, Rng&) {
 // Expected Sarsa
 
 ExpectedSarsa::ExpectedSarsa(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("expected-sarsa")) {}
+    : ControlLearner(env, config, algorithm()) {}
 
 int ExpectedSarsa::choose(Rng& rng) {
   // S&B §6.6: Q-learning's loop with the target of eq. 6.9,
@@ -93,7 +151,7 @@ void ExpectedSarsa::learn(const Transition& r, Rng&) {
 // Double Q-learning
 
 DoubleQLearning::DoubleQLearning(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm_info("double-q")), q2_(q_), updates2_(q_.size(), 0) {
+    : ControlLearner(env, config, algorithm()), q2_(q_), updates2_(q_.size(), 0) {
   int widest = 1;
   for (StateIndex s = 0; s < layout_.num_states(); ++s) widest = std::max(widest, layout_.size(s));
   sum_.resize(static_cast<std::size_t>(widest));

@@ -14,6 +14,8 @@ class Sarsa final : public ControlLearner {
  public:
   /// A learner on `env`.
   Sarsa(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   int choose(Rng& rng) override;
@@ -30,6 +32,8 @@ class QLearning final : public ControlLearner {
  public:
   /// A learner on `env`.
   QLearning(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   int choose(Rng& rng) override;
@@ -43,6 +47,8 @@ class ExpectedSarsa final : public ControlLearner {
  public:
   /// A learner on `env`.
   ExpectedSarsa(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   int choose(Rng& rng) override;
@@ -57,6 +63,8 @@ class DoubleQLearning final : public ControlLearner {
  public:
   /// A learner on `env`.
   DoubleQLearning(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
   std::vector<double> action_values() const override;
   std::vector<double> state_values() const override;
 

@@ -1,11 +1,38 @@
 #include "mdp/learn/td_lambda.hpp"
 
+#include "mdp/learn/learner_parameters.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp {
 
+const AlgorithmInfo& TdLambda::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "td-lambda",
+      .title = "TD(λ) with eligibility traces",
+      .section = "§12.2",
+      .kind = LearnerKind::prediction,
+      .parameters = {learner_parameter::alpha(), learner_parameter::lambda(),
+                     learner_parameter::trace(), learner_parameter::initial_value()},
+      .make = make_learner_of<TdLambda>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& TrueOnlineTdLambda::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "true-online-td-lambda",
+      .title = "True online TD(λ) (dutch traces)",
+      .section = "§12.5",
+      .kind = LearnerKind::prediction,
+      .parameters = {learner_parameter::alpha(), learner_parameter::lambda(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<TrueOnlineTdLambda>,
+  };
+  return info;
+}
+
 TdLambda::TdLambda(const Environment& env, const LearnerConfig& config)
-    : PredictionLearner(env, config, algorithm_info("td-lambda")),
+    : PredictionLearner(env, config, algorithm()),
       z_(static_cast<std::size_t>(env.num_states()), config.trace_cutoff) {}
 
 // S&B §12.2, "Semi-gradient TD(λ) for estimating v̂ ≈ v_π" (tabular: x(s) one-hot):
@@ -48,7 +75,7 @@ void TdLambda::learn(const Transition& r, Rng&) {
 }
 
 TrueOnlineTdLambda::TrueOnlineTdLambda(const Environment& env, const LearnerConfig& config)
-    : PredictionLearner(env, config, algorithm_info("true-online-td-lambda")),
+    : PredictionLearner(env, config, algorithm()),
       z_(static_cast<std::size_t>(env.num_states()), config.trace_cutoff) {
   if (config.alpha.kind() != StepSize::Kind::constant)
     throw InvalidArgument(

@@ -14,6 +14,8 @@ class TdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`.
   TdLambda(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;
@@ -32,6 +34,8 @@ class TrueOnlineTdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`; throws `InvalidArgument` unless α is constant.
   TrueOnlineTdLambda(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;

@@ -4,10 +4,37 @@
 #include <cmath>
 #include <limits>
 
+#include "mdp/learn/learner_parameters.hpp"
+
 namespace mdp {
 
+const AlgorithmInfo& TdZero::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "td0",
+      .title = "Tabular TD(0)",
+      .section = "§6.1",
+      .kind = LearnerKind::prediction,
+      .parameters = {learner_parameter::alpha(), learner_parameter::initial_value()},
+      .make = make_learner_of<TdZero>,
+  };
+  return info;
+}
+
+const AlgorithmInfo& NStepTd::algorithm() {
+  static const AlgorithmInfo info{
+      .name = "td-n",
+      .title = "n-step TD prediction",
+      .section = "§7.1",
+      .kind = LearnerKind::prediction,
+      .parameters = {learner_parameter::alpha(), learner_parameter::n(),
+                     learner_parameter::initial_value()},
+      .make = make_learner_of<NStepTd>,
+  };
+  return info;
+}
+
 TdZero::TdZero(const Environment& env, const LearnerConfig& config)
-    : PredictionLearner(env, config, algorithm_info("td0")) {}
+    : PredictionLearner(env, config, algorithm()) {}
 
 double TdZero::update(StateIndex s, double reward, StateIndex next, bool terminated,
                       std::int64_t t) {
@@ -36,7 +63,7 @@ void TdZero::learn(const Transition& r, Rng&) {
 }
 
 NStepTd::NStepTd(const Environment& env, const LearnerConfig& config)
-    : PredictionLearner(env, config, algorithm_info("td-n")),
+    : PredictionLearner(env, config, algorithm()),
       s_(static_cast<std::size_t>(config.n) + 1),
       r_(static_cast<std::size_t>(config.n) + 1),
       gamma_n_(std::pow(gamma_, static_cast<double>(config.n))) {}

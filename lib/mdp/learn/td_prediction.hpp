@@ -11,6 +11,8 @@ class TdZero final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`.
   TdZero(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
   /// One TD(0) update from the transition (s, r, s'), as in the pseudocode's last line. Exposed
   /// so that a walkthrough can feed given transitions; returns the TD error δ.
@@ -29,6 +31,8 @@ class NStepTd final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`, n = `config.n`.
   NStepTd(const Environment& env, const LearnerConfig& config);
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
 
  protected:
   void begin(StateIndex s0) override;
