@@ -25,11 +25,21 @@ class MonteCarloPrediction final : public PredictionLearner {
 
   /// A learner of `config.policy` on `env`.
   MonteCarloPrediction(const Environment& env, const LearnerConfig& config, Mode mode);
-
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  /// The catalogue entries of the three modes (name, source, parameters, factory).
+  static const AlgorithmInfo& first_visit_algorithm();
+  /// See `first_visit_algorithm`.
+  static const AlgorithmInfo& every_visit_algorithm();
+  /// See `first_visit_algorithm`.
+  static const AlgorithmInfo& constant_alpha_algorithm();
 
   /// The number of returns averaged into V(s) so far.
   std::int64_t returns_count(StateIndex s) const noexcept { return visits_[s]; }
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
+  void finish(bool terminated) override;
 
  private:
   Mode mode_;
