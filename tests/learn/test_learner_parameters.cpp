@@ -6,7 +6,7 @@
 #include "mdp/learn/learner_parameters.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/util/parameters.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 TEST_CASE("learners refuse the settings they do not declare, as problems do",
           "[util][parameters][learn]") {

@@ -5,7 +5,7 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/util/parameters.hpp"
-#include "problems/registry.hpp"
+#include "mdp/problems/registry.hpp"
 
 TEST_CASE("a parameter set reads declared values and defaults", "[util][parameters]") {
   const std::vector<mdp::ParameterSpec> specs{
