@@ -39,13 +39,10 @@ std::string trim(std::string_view s) {
 
 namespace {
 
-// A problem's parameters as the declarations of the shared mechanism (mdp::ParameterSet), so
-// that problems and learners refuse unknown keys and bad values with the same code.
-std::vector<ParameterSpec> specs_of(const ProblemInfo& info) {
-  std::vector<ParameterSpec> specs;
-  specs.reserve(info.parameters.size());
-  for (const auto& p : info.parameters) specs.emplace_back(p.name, p.default_value, p.description);
-  return specs;
+// A problem's parameters are declarations of the shared mechanism (mdp::ParameterSet), so that
+// problems and learners refuse unknown keys and bad values with the same code.
+const std::vector<ParameterSpec>& specs_of(const ProblemInfo& info) {
+  return info.parameters;
 }
 
 std::string owner_of(const ProblemInfo& info) {
@@ -56,28 +53,28 @@ std::string owner_of(const ProblemInfo& info) {
 
 Parameters::Parameters(const ProblemInfo& info, std::map<std::string, std::string> values)
     : info_(&info), values_(std::move(values)) {
-  const std::vector<ParameterSpec> specs = specs_of(info);
+  const std::vector<ParameterSpec>& specs = specs_of(info);
   const ParameterSet validated(owner_of(info), specs, values_);  // refuses an undeclared key
   (void)validated;
 }
 
 std::string Parameters::raw(std::string_view key) const {
-  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  const std::vector<ParameterSpec>& specs = specs_of(*info_);
   return ParameterSet(owner_of(*info_), specs, values_).text(key);
 }
 
 double Parameters::real(std::string_view key) const {
-  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  const std::vector<ParameterSpec>& specs = specs_of(*info_);
   return ParameterSet(owner_of(*info_), specs, values_).real(key);
 }
 
 long long Parameters::integer(std::string_view key) const {
-  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  const std::vector<ParameterSpec>& specs = specs_of(*info_);
   return ParameterSet(owner_of(*info_), specs, values_).integer(key);
 }
 
 bool Parameters::boolean(std::string_view key) const {
-  const std::vector<ParameterSpec> specs = specs_of(*info_);
+  const std::vector<ParameterSpec>& specs = specs_of(*info_);
   return ParameterSet(owner_of(*info_), specs, values_).boolean(key);
 }
 

@@ -14,15 +14,13 @@
 #include <vector>
 
 #include "mdp/model/mdp.hpp"
+#include "mdp/util/parameters.hpp"
 
 namespace mdp::problems {
 
-/// One parameter of a problem, as listed by `mdplab problems`.
-struct ParameterInfo {
-  std::string name;           ///< the key in `NAME:key=value`
-  std::string default_value;  ///< the default, as text
-  std::string description;    ///< one line
-};
+/// One parameter of a problem, as listed by `mdplab problems`: the declaration learners use too
+/// (a problem declares it as `{name, default, description}`, optionally with a type).
+using ParameterInfo = mdp::ParameterSpec;
 
 /// A problem's entry in the registry.
 struct ProblemInfo {
