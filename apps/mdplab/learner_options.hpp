@@ -46,6 +46,10 @@ void add_learner_options(CLI::App* cmd, LearnerOptions& options);
 /// The training budget the flags ask for (each absent when not given).
 TrainingRequest training_request(const LearnerOptions& options);
 
+/// The parameters of `info` as `--help` lists them: one line each, flag, type, default and
+/// description (from the algorithm's declarations).
+std::string learner_parameters_help(const mdp::AlgorithmInfo& info);
+
 /// --gamma when given.
 std::optional<double> given_gamma(const LearnerOptions& options);
 

@@ -13,10 +13,17 @@ class SarsaLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   SarsaLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  int next_action_ = -1;  // A', chosen in learn
 };
 
 /// Watkins's Q(λ) (`q-lambda`, S&B §12.10; the tabular algorithm of the first edition,
@@ -27,10 +34,17 @@ class WatkinsQLambda final : public ControlLearner {
  public:
   /// A learner on `env`.
   WatkinsQLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  int next_action_ = -1;  // A', chosen in learn
 };
 
 }  // namespace mdp

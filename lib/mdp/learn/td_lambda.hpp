@@ -14,7 +14,13 @@ class TdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`.
   TdLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
@@ -28,10 +34,17 @@ class TrueOnlineTdLambda final : public PredictionLearner {
  public:
   /// A learner of `config.policy` on `env`; throws `InvalidArgument` unless α is constant.
   TrueOnlineTdLambda(const Environment& env, const LearnerConfig& config);
-  EpisodeStats run_episode(Environment& env, Rng& rng, std::int64_t max_steps = 0) override;
+  /// Its catalogue entry (name, source, parameters, factory).
+  static const AlgorithmInfo& algorithm();
+
+ protected:
+  void begin(StateIndex s0) override;
+  int choose(Rng& rng) override;
+  void learn(const Transition& t, Rng& rng) override;
 
  private:
   EligibilityTrace z_;
+  double v_old_ = 0.0;  // V_old: V(S) of the previous step's S'
 };
 
 }  // namespace mdp

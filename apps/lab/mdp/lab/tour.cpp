@@ -322,7 +322,7 @@ std::string section_text(const SectionResult& r, std::size_t index, std::uint64_
   const Study& st = r.study;
   const std::string head = fmt::format("{} · {}", index + 1, s.title);
   o += "\n" + style.heading(head) + "  " + style.dim("(" + s.source + ")") + "\n";
-  o += style.dim(style.rule(text_width(head) + 4 + text_width(s.source), false)) + "\n";
+  o += style.dim(style.rule(display_width(head) + 4 + display_width(s.source), false)) + "\n";
   o += wrap(s.about);
   const mdp::Mdp& m = *st.setup.m;
   o += wrap(fmt::format("{} states, {} actions, {} state–action rows, discount {}.", m.num_states(),

@@ -1,9 +1,11 @@
 #pragma once
 // Text helpers shared by the sections of `mdplab tour`: terminal styling, word wrapping and
-// indentation (the tour's sections live in cmd_tour.cpp and tour_pendulum.cpp).
+// indentation (the tour's sections live in tour.cpp and tour_pendulum.cpp).
 
 #include <algorithm>
 #include <string>
+
+#include "mdp/lab/format.hpp"
 
 namespace mdp::lab {
 
@@ -28,12 +30,6 @@ struct Style {
   }
 };
 
-inline std::size_t text_width(const std::string& s) {
-  std::size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-  return n;
-}
-
 // Fills `text` into lines of at most `width` columns, each starting with `indent`.
 inline std::string wrap(const std::string& text, std::size_t width = 88,
                         const std::string& indent = "") {
@@ -46,7 +42,7 @@ inline std::string wrap(const std::string& text, std::size_t width = 88,
     const std::string word = text.substr(from, to - from);
     from = to + 1;
     if (word.empty()) continue;
-    if (!first && text_width(line) + 1 + text_width(word) > width) {
+    if (!first && display_width(line) + 1 + display_width(word) > width) {
       out += line + "\n";
       line = indent + word;
     } else {
