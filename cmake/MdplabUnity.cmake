@@ -19,8 +19,8 @@ set(MDPLAB_UNITY_SKIP
     cmd_pendulum.cpp compare_report.cpp learn_report.cpp lab/render.cpp classic/cartpole.cpp
     classic/cliff.cpp classic/dyna_maze.cpp classic/max_bias.cpp classic/n_step.cpp
     classic/td_lambda.cpp classic/td_vs_mc.cpp
-    # the tour: thousands(), pct()
-    tour_pendulum.cpp
+    # the tour: thousands(), pct(); a walkthrough's kDefaultEpisodes (learner_setup.hpp's too)
+    tour_pendulum.cpp walkthrough_prediction.cpp
     # tests/cli: slurp(), without_timing(), split_words()
     test_experiment_cli.cpp test_reliability_cli.cpp test_walkthrough_docs_cli.cpp)
 
