@@ -39,30 +39,6 @@ const std::vector<std::string>& learner_param_keys() {
   return keys;
 }
 
-namespace {
-
-double parse_real(const std::string& key, const std::string& text) {
-  std::size_t pos = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos == 0 || pos != text.size())
-    throw mdp::InvalidArgument(key + ": expected a number, got '" + text + "'");
-  return v;
-}
-
-int parse_int(const std::string& key, const std::string& text) {
-  const double v = parse_real(key, text);
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw mdp::InvalidArgument(key + ": expected an integer, got '" + text + "'");
-  return static_cast<int>(v);
-}
-
-}  // namespace
-
 void set_learner_param(LearnerParams& p, const std::string& key, const std::string& value) {
   if (!mdp::find_parameter(all_learner_parameters(), key))
     throw mdp::InvalidArgument("unknown learner parameter '" + key +
