@@ -62,10 +62,18 @@ TEST_CASE("the tour stops when its progress callback says so, and says it is par
           "[lab][tour]") {
   mdp::lab::TourOptions o;
   o.quick = true;
-  int calls = 0;
-  const auto r = mdp::lab::run_tour(o, [&](const std::string&, const std::string&, std::int64_t,
-                                           std::int64_t) { return ++calls < 3; });
+  // Stop at the first report: whichever section it comes from is the last one, and partial.
+  const auto r = mdp::lab::run_tour(
+      o, [](const std::string&, const std::string&, std::int64_t, std::int64_t) { return false; });
   CHECK(r.partial);
   CHECK(r.json.at("partial") == true);
-  CHECK(r.json.at("sections").size() < 4);
+  const auto& sections = r.json.at("sections");
+  REQUIRE_FALSE(sections.empty());
+  const auto& last = sections.back();
+  const bool last_partial = last.contains("comparison")
+                                ? last.at("comparison").at("partial") == true
+                                : last.at("partial") == true;
+  CHECK(last_partial);
+  for (std::size_t i = 0; i + 1 < sections.size(); ++i)
+    CHECK(sections[i].at("comparison").at("partial") == false);
 }
