@@ -188,13 +188,9 @@ Result cliff(const RunOptions& options) {
     const Summary est = summarize(level[k]);
     // The book does not say how many runs its curves average, so its own noise is taken as
     // that of a single run's 400-episode mean (book_runs = 1): the widest case.
-    res.checks.push_back(statistical_check(std::string(k == 0 ? "sarsa" : "q-learning") + "-level",
-                                           names[k] + ": sum of rewards per episode, settled",
-                                           published[k]->value, published[k]->precision,
-                                           published[k]->source + " (read " +
-                                               precision_text(*published[k]) +
-                                               "; book's runs unknown, taken as 1)",
-                                           est, 1));
+    res.checks.push_back(reading_check(std::string(k == 0 ? "sarsa" : "q-learning") + "-level",
+                                       names[k] + ": sum of rewards per episode, settled",
+                                       *published[k], est, 1, "; book's runs unknown, taken as 1"));
     levels.rows.push_back(
         {text_cell(names[k]),
          Cell{format_number(est.mean, 4) + " ± " + format_number(est.standard_error(), 2),

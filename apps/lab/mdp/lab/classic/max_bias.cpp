@@ -21,13 +21,6 @@ const FigureReading kQPeak{"Q-learning's peak", 0.70, 0.08, "Figure 6.5", true};
 const FigureReading kQEnd{"Q-learning at episode 300", 0.10, 0.05, "Figure 6.5", true};
 const FigureReading kDoubleEnd{"Double Q-learning at episode 300", 0.05, 0.03, "Figure 6.5", true};
 
-// A statistical check of a reading of Figure 6.5 (made from the book's 10 000 runs).
-Check reading_check(std::string id, std::string quantity, const FigureReading& reading,
-                    const Summary& measured) {
-  return statistical_check(std::move(id), std::move(quantity), reading.value, reading.precision,
-                           reading.source + " (read " + precision_text(reading) + ")", measured,
-                           kBookRuns);
-}
 const std::vector<int> kTableEpisodes{1, 2, 5, 10, 20, 50, 100, 200, 300};
 const std::vector<int> kSensitivityActions{1, 2, 5, 20};
 constexpr int kSensitivityRuns = 2000;
@@ -163,7 +156,7 @@ Result max_bias(const RunOptions& options) {
         peak = e;
     res.checks.push_back(reading_check("q-peak",
                                        "Q-learning: peak (at episode " + std::to_string(peak) + ")",
-                                       kQPeak, p_at(0, peak)));
+                                       kQPeak, p_at(0, peak), kBookRuns));
     const Summary pk = p_at(0, peak);
     res.checks.push_back(significance_claim(
         "q-prefers-left", "Q-learning: left more often than right early on",
@@ -172,7 +165,7 @@ Result max_bias(const RunOptions& options) {
         (pk.mean - 0.5) / std::max(pk.standard_error(), 1e-300), "Figure 6.5 caption",
         "the peak's excess over 50%"));
     res.checks.push_back(reading_check("q-episode-300", "Q-learning: left in episode 300", kQEnd,
-                                       p_at(0, kEpisodes)));
+                                       p_at(0, kEpisodes), kBookRuns));
     // "Always takes it significantly more often than the 5% minimum": the smallest margin over
     // the 300 episodes, in standard errors.
     double worst = std::numeric_limits<double>::infinity();
@@ -192,7 +185,7 @@ Result max_bias(const RunOptions& options) {
   if (left.size() == 2) {
     res.checks.push_back(reading_check("double-q-episode-300",
                                        "Double Q-learning: left in episode 300", kDoubleEnd,
-                                       p_at(1, kEpisodes)));
+                                       p_at(1, kEpisodes), kBookRuns));
     // "Essentially unaffected by maximization bias": it never prefers left more than the coin
     // of the first episode does.
     double worst = -std::numeric_limits<double>::infinity();

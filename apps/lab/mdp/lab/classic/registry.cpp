@@ -59,6 +59,14 @@ PublishedValue as_published(const FigureReading& reading) {
           reading.source + ", " + precision_text(reading)};
 }
 
+Check reading_check(std::string id, std::string quantity, const FigureReading& reading,
+                    const Summary& measured, int book_runs, std::string_view note) {
+  return statistical_check(
+      std::move(id), std::move(quantity), reading.value, reading.precision,
+      reading.source + " (read " + precision_text(reading) + std::string(note) + ")", measured,
+      book_runs);
+}
+
 const std::vector<ExperimentInfo>& classic_experiments() {
   return registry();
 }

@@ -50,6 +50,11 @@ struct PublishedValue {
 /// "Example 6.6 graph, ±5".
 PublishedValue as_published(const FigureReading& reading);
 
+/// The statistical check of a mean over runs against `reading` (its value and precision; see
+/// `statistical_check`), sourced "<figure> (read ±p<note>)", e.g. "Figure 7.2 (read ±0.02)".
+Check reading_check(std::string id, std::string quantity, const FigureReading& reading,
+                    const Summary& measured, int book_runs, std::string_view note = "");
+
 /// A named experiment.
 struct ExperimentInfo {
   std::string name;         ///< the command-line name (`td-vs-mc`)
