@@ -12,7 +12,16 @@ namespace {
 
 constexpr int kBookRuns = 100;
 constexpr int kEpisodes = 10;
-constexpr double kLowest = 0.26, kLowestReading = 0.02;  // Figure 7.2's lowest point
+// Figure 7.2's lowest point, and the n whose curves reach it.
+const FigureReading kLowest{"lowest error of the figure", 0.26, 0.02, "Figure 7.2"};
+constexpr int kLowestN[] = {4, 8};
+constexpr const char* kIntermediateBest = "intermediate n perform best";
+constexpr const char* kIntermediateSource = "§7.1";
+
+// "4 or 8".
+std::string lowest_n_text() {
+  return std::to_string(kLowestN[0]) + " or " + std::to_string(kLowestN[1]);
+}
 
 }  // namespace
 
@@ -27,11 +36,11 @@ ExperimentInfo n_step_info() {
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 2 s";
-  i.published = {
-      {"error at α = 0 (every n)", "√0.3 = 0.5477", PublishedKind::exact, "V = 0 vs −0.9 … 0.9"},
-      {"which n", "intermediate n perform best", PublishedKind::text, "§7.1"},
-      {"lowest error of the figure", "about 0.26, at n = 4 or 8", PublishedKind::reading,
-       "Figure 7.2, ±0.02"}};
+  PublishedValue lowest = as_published(kLowest);
+  lowest.value += ", at n = " + lowest_n_text();
+  i.published = {zero_alpha_published("error at α = 0 (every n)"),
+                 {"which n", kIntermediateBest, PublishedKind::text, kIntermediateSource},
+                 std::move(lowest)};
   i.run = [](const RunOptions& o) { return n_step(o); };
   return i;
 }
@@ -41,21 +50,22 @@ Result n_step(const RunOptions& options) {
   const Stopwatch clock;
   Result res = start_result(n_step_info(), "Sutton & Barto (2nd ed.), Example 7.1, Figure 7.2",
                             runs, options.seed);
-  res.settings = {{"task", "random walk s1–s19, start s10, −1 left, +1 right, γ = 1"},
-                  {"method", "n-step TD (§7.1), n = 1, 2, 4, …, 512"},
-                  {"step sizes", "α = 0.05, 0.10, …, 1.00 (α = 0: no learning, exact)"},
-                  {"initial values", "V = 0"},
-                  {"measure", "RMS error over the 19 states at the end of each of the first " +
-                                  std::to_string(kEpisodes) + " episodes, averaged"},
-                  {"runs", std::to_string(runs) + " per (n, α) (the book: 100)"}};
+  res.settings = {
+      {"task", "random walk s1–s19, start s10, −1 left, +1 right, γ = 1"},
+      {"method", "n-step TD (§7.1), n = 1, 2, 4, …, 512"},
+      {"step sizes", "α = 0.05, 0.10, …, 1.00 (α = 0: no learning, exact)"},
+      {"initial values", "V = 0"},
+      {"measure", "RMS error over the 19 states at the end of each of the first " +
+                      std::to_string(kEpisodes) + " episodes, averaged"},
+      {"runs", std::to_string(runs) + " per (n, α) (the book: " + std::to_string(kBookRuns) + ")"}};
 
   const Walk19 walk = walk19();
   const MdpEnvironment env(walk.mdp);
   const double zero = zero_alpha_error(walk);
   res.checks.push_back(exact_check("true-values", "true values: policy evaluation vs (k − 10)/10",
                                    0.0, walk.truth_deviation, 1e-12, "Example 7.1"));
-  res.checks.push_back(exact_check("alpha-0", "error at α = 0 (V = 0, every n)", std::sqrt(0.3),
-                                   zero, 1e-12, "Figure 7.2's curves start at 0.55"));
+  res.checks.push_back(
+      zero_alpha_check("error at α = 0 (V = 0, every n)", zero, "Figure 7.2's curves"));
 
   const std::vector<StudyMethod> methods = n_step_methods(walk);
   const std::vector<double> alphas = study_alphas();
@@ -75,14 +85,14 @@ Result n_step(const RunOptions& options) {
       if (best_alpha(curves[k]).second < best_alpha(curves[best]).second) best = k;
     const auto [ia, lowest] = best_alpha(curves[best]);
     const int best_n = methods[best].config.n;
-    res.checks.push_back(statistical_check(
-        "lowest-error",
-        "lowest error (" + curves[best].label +
-            ", α = " + format_number(curves[best].alphas[ia], 3) + ")",
-        kLowest, kLowestReading, "Figure 7.2 (read ±0.02)", curves[best].error[ia], kBookRuns));
-    res.checks.push_back(claim_check("lowest-n", "n of the lowest error", "4 or 8",
-                                     std::to_string(best_n), best_n == 4 || best_n == 8,
-                                     "Figure 7.2 (reading)", "the n whose best α is lowest"));
+    res.checks.push_back(reading_check("lowest-error",
+                                       "lowest error (" + curves[best].label + ", α = " +
+                                           format_number(curves[best].alphas[ia], 3) + ")",
+                                       kLowest, curves[best].error[ia], kBookRuns));
+    res.checks.push_back(
+        claim_check("lowest-n", "n of the lowest error", lowest_n_text(), std::to_string(best_n),
+                    best_n == kLowestN[0] || best_n == kLowestN[1], kLowest.source + " (reading)",
+                    "the n whose best α is lowest"));
     // "Intermediate n performed best": the best n is neither extreme, and both extremes (n = 1,
     // TD(0), and n = 512, Monte Carlo for these 10 episodes) are worse at their own best α.
     auto margin = [&](std::size_t k) {
@@ -96,10 +106,10 @@ Result n_step(const RunOptions& options) {
     };
     const double z1 = margin(0), zmax = margin(curves.size() - 1);
     res.checks.push_back(significance_claim(
-        "intermediate-n", "intermediate n best", "intermediate n perform best",
+        "intermediate-n", "intermediate n best", kIntermediateBest,
         "best n = " + std::to_string(best_n) + "; n = 1 worse by " + format_number(z1, 3) +
             " SE, n = 512 by " + format_number(zmax, 3) + " SE",
-        std::min(z1, zmax), "§7.1",
+        std::min(z1, zmax), kIntermediateSource,
         "1 < best n < 512, and the smaller margin by which n = 1 and n = 512 (each at its best "
         "α) are worse, paired runs",
         best_n > 1 && best_n < 512));

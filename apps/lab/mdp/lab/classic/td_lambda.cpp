@@ -13,7 +13,22 @@ namespace {
 
 constexpr int kBookRuns = 100;
 constexpr int kEpisodes = 10;
-constexpr double kOfflineLowest = 0.25, kOfflineReading = 0.02;  // Figure 12.3's lowest point
+constexpr double kReading = 0.02;  // how finely Figures 12.3 and 12.6 can be read
+// Figure 12.3's lowest point, and the λ at which the offline λ-return reaches it.
+const FigureReading kOfflineLowest{"lowest error of the offline λ-return", 0.25, kReading,
+                                   "Figure 12.3"};
+constexpr double kLowestLambdaFrom = 0.8, kLowestLambdaTo = 0.95;
+// The captions' statements.
+constexpr const char* kSlightlyBetter = "slightly better";
+constexpr const char* kIdentical = "virtually identical";
+constexpr const char* kWorse = "worse";
+constexpr const char* kCaption123 = "Figure 12.3 caption";
+constexpr const char* kCaption126 = "Figure 12.6 caption";
+
+// The λ range of the lowest point, "0.8" `dash` "0.95".
+std::string lowest_lambda_text(const std::string& dash) {
+  return format_number(kLowestLambdaFrom) + dash + format_number(kLowestLambdaTo);
+}
 const std::vector<double> kLambdas{0.0, 0.4, 0.8, 0.9, 0.95, 0.975, 0.99, 1.0};
 
 struct Family {
@@ -51,14 +66,15 @@ ExperimentInfo td_lambda_info() {
       "the end of each of the first 10 episodes, averaged over those episodes and over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 3 s";
+  PublishedValue lowest = as_published(kOfflineLowest);
+  lowest.value += ", at λ " + lowest_lambda_text("–");
   i.published = {
-      {"error at α = 0 (every λ)", "√0.3 = 0.5477", PublishedKind::exact, "V = 0 vs −0.9 … 0.9"},
-      {"offline λ-return vs n-step TD", "slightly better at the best α and λ", PublishedKind::text,
-       "Figure 12.3 caption"},
-      {"TD(λ) vs offline λ-return", "virtually identical at low α, worse at high α",
-       PublishedKind::text, "Figure 12.6 caption"},
-      {"lowest error of the offline λ-return", "about 0.25, at λ 0.8–0.95", PublishedKind::reading,
-       "Figure 12.3, ±0.02"}};
+      zero_alpha_published("error at α = 0 (every λ)"),
+      {"offline λ-return vs n-step TD", std::string(kSlightlyBetter) + " at the best α and λ",
+       PublishedKind::text, kCaption123},
+      {"TD(λ) vs offline λ-return", std::string(kIdentical) + " at low α, " + kWorse + " at high α",
+       PublishedKind::text, kCaption126},
+      std::move(lowest)};
   i.run = [](const RunOptions& o) { return td_lambda(o); };
   return i;
 }
@@ -79,7 +95,8 @@ Result td_lambda(const RunOptions& options) {
                   {"measure",
                    "RMS error over the 19 states at the end of each of the first 10 episodes, "
                    "averaged"},
-                  {"runs", std::to_string(runs) + " per (method, λ, α) (the book: 100)"}};
+                  {"runs", std::to_string(runs) + " per (method, λ, α) (the book: " +
+                               std::to_string(kBookRuns) + ")"}};
   res.notes.push_back(
       "Figure numbers are the 2nd edition's: 12.3 is the offline λ-return algorithm beside "
       "n-step TD, 12.6 TD(λ), 12.8 true online TD(λ); all three are reproduced.");
@@ -87,8 +104,7 @@ Result td_lambda(const RunOptions& options) {
   const Walk19 walk = walk19();
   const MdpEnvironment env(walk.mdp);
   const double zero = zero_alpha_error(walk);
-  res.checks.push_back(exact_check("alpha-0", "error at α = 0 (V = 0, every λ)", std::sqrt(0.3),
-                                   zero, 1e-12, "the curves start at 0.55"));
+  res.checks.push_back(zero_alpha_check("error at α = 0 (V = 0, every λ)", zero, "the curves"));
 
   const std::vector<double> alphas = study_alphas();
   const std::vector<StudyMethod> nstep = n_step_methods(walk);
@@ -142,26 +158,25 @@ Result td_lambda(const RunOptions& options) {
   const auto& td = family_curves[1];
   const auto& true_online = family_curves[2];
   const auto [ol, oa] = lowest(offline);
-  res.checks.push_back(
-      statistical_check("offline-lowest",
-                        "offline λ-return: lowest error (" + offline[ol].label +
-                            ", α = " + format_number(offline[ol].alphas[oa], 3) + ")",
-                        kOfflineLowest, kOfflineReading, "Figure 12.3 (read ±0.02)",
-                        offline[ol].error[oa], kBookRuns));
+  res.checks.push_back(reading_check("offline-lowest",
+                                     "offline λ-return: lowest error (" + offline[ol].label +
+                                         ", α = " + format_number(offline[ol].alphas[oa], 3) + ")",
+                                     kOfflineLowest, offline[ol].error[oa], kBookRuns));
   const double best_lambda = kLambdas[ol];
   res.checks.push_back(
-      claim_check("offline-lowest-lambda", "offline λ-return: λ of the lowest error", "0.8 – 0.95",
-                  format_number(best_lambda), best_lambda >= 0.8 && best_lambda <= 0.95,
-                  "Figure 12.3 (reading)", "intermediate λ"));
+      claim_check("offline-lowest-lambda", "offline λ-return: λ of the lowest error",
+                  lowest_lambda_text(" – "), format_number(best_lambda),
+                  best_lambda >= kLowestLambdaFrom && best_lambda <= kLowestLambdaTo,
+                  kOfflineLowest.source + " (reading)", "intermediate λ"));
 
   // Figure 12.3: "slightly better [than n-step TD] at the best values of α and λ".
   const auto [nl, na] = lowest(nstep_curves);
   const double z_on = paired_z(nstep_curves[nl].runs[na], offline[ol].runs[oa]);
   res.checks.push_back(claim_check(
-      "offline-vs-n-step", "offline λ-return vs n-step TD at their best", "slightly better",
+      "offline-vs-n-step", "offline λ-return vs n-step TD at their best", kSlightlyBetter,
       format_number(offline[ol].error[oa].mean, 4) + " (" + offline[ol].label + ") vs " +
           format_number(nstep_curves[nl].error[na].mean, 4) + " (" + nstep_curves[nl].label + ")",
-      z_on >= -3.0, "Figure 12.3 caption",
+      z_on >= -3.0, kCaption123,
       "n-step − λ-return = " + format_number(z_on, 3) +
           " SE (holds unless the λ-return is worse by ≥ 3 SE: 'slightly' need not be "
           "significant)"));
@@ -169,7 +184,7 @@ Result td_lambda(const RunOptions& options) {
   // Figure 12.6: "virtually identical at low (less than optimal) α values, but TD(λ) was worse
   // at high α values". Low: every α below the offline λ-return's best α for that λ (a λ whose
   // best α is the smallest of the grid has none); virtually identical: the curves differ by no
-  // more than the figure can be read (0.02).
+  // more than the figure can be read (kReading).
   double worst_low = 0.0, worst_excess = -std::numeric_limits<double>::infinity();
   std::string worst_low_at;
   int low_points = 0;
@@ -182,7 +197,7 @@ Result td_lambda(const RunOptions& options) {
         d.push_back(td[l].runs[i][r] - offline[l].runs[i][r]);
       const Summary m = summarize(d);
       // What the difference exceeds the reading precision by, beyond its sampling noise.
-      const double excess = std::abs(m.mean) - 3.0 * m.standard_error() - 0.02;
+      const double excess = std::abs(m.mean) - 3.0 * m.standard_error() - kReading;
       if (excess > worst_excess)
         worst_excess = excess, worst_low = std::abs(m.mean),
         worst_low_at = td[l].label + ", α = " + format_number(alphas[i], 3) + ", SE " +
@@ -190,14 +205,14 @@ Result td_lambda(const RunOptions& options) {
     }
   }
   res.checks.push_back(claim_check(
-      "td-lambda-low-alpha", "TD(λ) vs offline λ-return below the best α (every λ)",
-      "virtually identical",
+      "td-lambda-low-alpha", "TD(λ) vs offline λ-return below the best α (every λ)", kIdentical,
       "closest call: |difference| " + format_number(worst_low, 2) +
           (worst_low_at.empty() ? "" : " (" + worst_low_at + ")"),
-      worst_excess <= 0.0, "Figure 12.6 caption",
+      worst_excess <= 0.0, kCaption126,
       "holds if at all " + std::to_string(low_points) +
           " (λ, α) points with α below the λ-return's best α the mean errors differ by at most "
-          "the reading precision 0.02 plus 3 SE of the paired difference"));
+          "the reading precision " +
+          format_number(kReading) + " plus 3 SE of the paired difference"));
   // Worse at high α: a sign test per λ ≥ 0.9 at α = 1, since diverging runs (errors of 1e30 and
   // more) make means and standard errors meaningless there.
   int worse = 0, tested = 0;
@@ -218,9 +233,8 @@ Result td_lambda(const RunOptions& options) {
                   std::to_string(a.size());
   }
   res.checks.push_back(significance_claim(
-      "td-lambda-high-alpha", "TD(λ) vs offline λ-return at α = 1 (λ ≥ 0.9)", "worse",
-      std::to_string(worse) + " of " + std::to_string(tested) + " λ worse", smallest,
-      "Figure 12.6 caption",
+      "td-lambda-high-alpha", "TD(λ) vs offline λ-return at α = 1 (λ ≥ 0.9)", kWorse,
+      std::to_string(worse) + " of " + std::to_string(tested) + " λ worse", smallest, kCaption126,
       "sign test per λ, runs where TD(λ) is worse (" + worse_list + "); the smallest margin"));
 
   // Figure 12.8: true online TD(λ), context.

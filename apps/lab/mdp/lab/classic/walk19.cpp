@@ -8,6 +8,15 @@
 
 namespace mdp::classic {
 
+namespace {
+
+// The error at α = 0 that Figures 7.2 and 12.3 start from: V = 0 against the truth.
+constexpr const char* kZeroAlphaFormula = "√0.3";
+const double kZeroAlphaError = std::sqrt(0.3);
+constexpr const char* kTruthRange = "−0.9 … 0.9";
+
+}  // namespace
+
 Walk19 walk19() {
   problems::Problem p = problems::random_walk({19, -1.0, 1.0, 1.0});
   Walk19 w{std::move(p.mdp), {}, {}, 0.0};
@@ -32,6 +41,17 @@ double zero_alpha_error(const Walk19& walk) {
   for (StateIndex s = 0; s < walk.mdp.num_states(); ++s) counted[s] = !walk.mdp.is_terminal(s);
   const std::vector<double> zero(walk.truth.size(), 0.0);
   return rms_error(zero, walk.truth, counted);
+}
+
+PublishedValue zero_alpha_published(std::string quantity) {
+  return {std::move(quantity),
+          std::string(kZeroAlphaFormula) + " = " + format_number(kZeroAlphaError),
+          PublishedKind::exact, std::string("V = 0 vs ") + kTruthRange};
+}
+
+Check zero_alpha_check(std::string quantity, double measured, const std::string& curves) {
+  return exact_check("alpha-0", std::move(quantity), kZeroAlphaError, measured, 1e-12,
+                     curves + " start at " + format_number(kZeroAlphaError, 2));
 }
 
 std::vector<StudyMethod> n_step_methods(const Walk19& walk) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mdp/lab/classic/prediction_curves.hpp"
+#include "mdp/lab/classic/registry.hpp"
 #include "mdp/model/mdp.hpp"
 #include "mdp/model/policy.hpp"
 
@@ -29,6 +30,14 @@ std::vector<double> study_alphas();
 
 /// The error at α = 0: RMS of V = 0 against the truth, √(Σ (k/10)² / 19) = √0.3.
 double zero_alpha_error(const Walk19& walk);
+
+/// The published-list entry of the error at α = 0 (the book's √0.3 = 0.5477, from V = 0
+/// against −0.9 … 0.9) under the name `quantity`.
+PublishedValue zero_alpha_published(std::string quantity);
+
+/// The exact check ("alpha-0") of the `measured` error at α = 0 against the book's √0.3
+/// (|Δ| ≤ 1e-12), sourced "`curves` start at 0.55" (the value as the figures draw it).
+Check zero_alpha_check(std::string quantity, double measured, const std::string& curves);
 
 /// n-step TD for n = 1, 2, 4, …, 512 (Figure 7.2).
 std::vector<StudyMethod> n_step_methods(const Walk19& walk);
