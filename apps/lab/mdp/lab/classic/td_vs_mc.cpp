@@ -16,6 +16,19 @@ namespace {
 constexpr int kBookRuns = 100;
 constexpr int kEpisodes = 100;
 constexpr double kInitialValue = 0.5;
+// The book's published values: the true values i/6 (closed form), the RMS error of
+// V = kInitialValue against them before learning, and Exercise 6.3's first episode, which
+// changes one estimate by 0.05 (the book's run: V(A) → 0.45).
+constexpr const char* kTrueValues = "1/6 … 5/6";
+constexpr const char* kInitialRmsFormula = "√(1/18)";
+const double kInitialRms = std::sqrt(1.0 / 18.0);
+constexpr double kFirstChange = 0.05;
+// The statements of the text the claims test, and where they are.
+constexpr const char* kTdBetter = "TD consistently better";
+constexpr const char* kTdBetterSource = "Example 6.2";
+constexpr const char* kRises = "goes down, then up";
+constexpr const char* kRisesSource = "Exercise 6.5";
+constexpr const char* kCloseToTrue = "close to the true values";
 const std::vector<double> kTdAlphas{0.05, 0.1, 0.15};
 const std::vector<double> kMcAlphas{0.01, 0.02, 0.03, 0.04};
 // The episodes at which "TD was consistently better" is tested, and tabulated.
@@ -29,6 +42,17 @@ std::string pm(double mean, double se) {
   return format_number(mean, 3) + " ± " + format_number(se, 2);
 }
 
+// "V = 0.5 `versus` 1/6 … 5/6".
+std::string initial_against_true(const std::string& versus) {
+  return "V = " + format_number(kInitialValue) + " " + versus + " " + kTrueValues;
+}
+
+// Exercise 6.3's first episode: "one, by 0.05 (`run`V(A) → 0.45)".
+std::string first_change_text(const std::string& run) {
+  return "one, by " + format_number(kFirstChange) + " (" + run + "V(A) → " +
+         format_number(kInitialValue - kFirstChange) + ")";
+}
+
 }  // namespace
 
 ExperimentInfo td_vs_mc_info() {
@@ -39,20 +63,24 @@ ExperimentInfo td_vs_mc_info() {
   i.description =
       "The 5-state random walk A–E (start C, +1 on the right end, γ = 1). TD(0) with α = 0.05, "
       "0.1, 0.15 and constant-α every-visit Monte Carlo (eq. 6.1) with α = 0.01 … 0.04 learn "
-      "V from V = 0.5 for 100 episodes; the RMS error over the five states, averaged over runs, "
+      "V from V = " +
+      format_number(kInitialValue) +
+      " for 100 episodes; the RMS error over the five states, averaged over runs, "
       "after every episode (right graph), and one TD(0) run's estimates after 0, 1, 10 and 100 "
-      "episodes against the true values 1/6 … 5/6 (left graph).";
+      "episodes against the true values " +
+      std::string(kTrueValues) + " (left graph).";
   i.default_runs = kBookRuns;
   i.typical_time = "under 0.1 s";
   i.published = {
-      {"RMS error before learning", "√(1/18) = 0.2357", PublishedKind::exact,
-       "V = 0.5 vs 1/6 … 5/6"},
-      {"estimates changed by the first episode", "one, by 0.05 (V(A) → 0.45)", PublishedKind::exact,
+      {"RMS error before learning",
+       std::string(kInitialRmsFormula) + " = " + format_number(kInitialRms), PublishedKind::exact,
+       initial_against_true("vs")},
+      {"estimates changed by the first episode", first_change_text(""), PublishedKind::exact,
        "Exercise 6.3"},
-      {"TD vs MC", "TD consistently better", PublishedKind::text, "Example 6.2"},
-      {"TD α = 0.15", "error goes down, then up again", PublishedKind::text, "Exercise 6.5"},
-      {"estimates after 100 episodes", "close to the true values 1/6 … 5/6", PublishedKind::text,
-       "left graph"}};
+      {"TD vs MC", kTdBetter, PublishedKind::text, kTdBetterSource},
+      {"TD α = 0.15", "error " + std::string(kRises) + " again", PublishedKind::text, kRisesSource},
+      {"estimates after 100 episodes", std::string(kCloseToTrue) + " " + kTrueValues,
+       PublishedKind::text, "left graph"}};
   i.run = [](const RunOptions& o) { return td_vs_mc(o); };
   return i;
 }
@@ -75,16 +103,16 @@ Result td_vs_mc(const RunOptions& options) {
   res.settings = {{"task", "random walk A–E, start C, reward +1 on the right end, γ = 1"},
                   {"TD(0) step sizes α", "0.05, 0.1, 0.15"},
                   {"constant-α MC (every-visit, eq. 6.1) α", "0.01, 0.02, 0.03, 0.04"},
-                  {"initial values", "V(s) = 0.5"},
+                  {"initial values", "V(s) = " + format_number(kInitialValue)},
                   {"episodes per run", std::to_string(kEpisodes)},
-                  {"runs", std::to_string(runs) + " (the book: 100)"},
+                  {"runs", std::to_string(runs) + " (the book: " + std::to_string(kBookRuns) + ")"},
                   {"measure", "RMS error over the 5 states after each episode, mean over runs"}};
 
   double true_dev = 0.0;
   for (StateIndex s = 1; s <= 5; ++s) true_dev = std::max(true_dev, std::abs(ref.v[s] - truth[s]));
   res.checks.push_back(exact_check("true-values", "true values: policy evaluation vs i/6 (max |Δ|)",
                                    0.0, true_dev, 1e-12 + ref.error_bound,
-                                   "closed form 1/6 … 5/6 (Example 6.2)"));
+                                   "closed form " + std::string(kTrueValues) + " (Example 6.2)"));
 
   struct Method {
     std::string label, algorithm;
@@ -165,8 +193,8 @@ Result td_vs_mc(const RunOptions& options) {
 
   if (!curves.empty()) {
     res.checks.push_back(exact_check("rms-episode-0", "RMS error before learning (every method)",
-                                     std::sqrt(1.0 / 18.0), means[0].mean[0], 1e-12,
-                                     "V = 0.5 against 1/6 … 5/6"));
+                                     kInitialRms, means[0].mean[0], 1e-12,
+                                     initial_against_true("against")));
   }
 
   // The left graph and Exercise 6.3 (TD(0), α = 0.1 is the second method).
@@ -183,7 +211,7 @@ Result td_vs_mc(const RunOptions& options) {
         const double d = after[s] - before[s];
         if (d != 0.0) {
           ++changed;
-          by_005 &= std::abs(std::abs(d) - 0.05) < 1e-12;
+          by_005 &= std::abs(std::abs(d) - kFirstChange) < 1e-12;
           if (i == 0) run0 = "run 0: V(" + m.state_name(s) + ") → " + format_number(after[s], 3);
         }
       }
@@ -191,12 +219,13 @@ Result td_vs_mc(const RunOptions& options) {
     }
     res.checks.push_back(claim_check(
         "first-episode", "estimates changed by the first episode (TD(0) α = 0.1)",
-        "one, by 0.05 (the book's run: V(A) → 0.45)",
-        "one, by 0.05, in " + std::to_string(one_change) + " of " + std::to_string(runs) +
-            " runs (" + run0 + ")",
+        first_change_text("the book's run: "),
+        "one, by " + format_number(kFirstChange) + ", in " + std::to_string(one_change) + " of " +
+            std::to_string(runs) + " runs (" + run0 + ")",
         one_change == runs, "Exercise 6.3",
-        "every TD error is 0 until the walk ends (V = 0.5 everywhere, reward 0), then α·(r − 0.5) "
-        "= ±0.05 at A or E"));
+        "every TD error is 0 until the walk ends (V = " + format_number(kInitialValue) +
+            " everywhere, reward 0), then α·(r − " + format_number(kInitialValue) + ") = ±" +
+            format_number(kFirstChange) + " at A or E"));
 
     Table left;
     left.id = "estimates";
@@ -236,12 +265,14 @@ Result td_vs_mc(const RunOptions& options) {
     lp.curves.push_back(std::move(tc));
     res.plots.push_back(std::move(lp));
     res.tables.push_back(std::move(left));
-    res.checks.push_back(info_row(
-        "estimates-100", "estimates after 100 episodes vs the true values (RMS over states)",
-        "close to the true values",
-        "run 0: " + format_number(std::sqrt(run0_dev), 2) +
-            "; mean of the runs' estimates: " + format_number(std::sqrt(mean_dev), 2),
-        "left graph", "the mean's error is the bias left from V = 0.5; one run adds its noise"));
+    res.checks.push_back(
+        info_row("estimates-100",
+                 "estimates after 100 episodes vs the true values (RMS over states)", kCloseToTrue,
+                 "run 0: " + format_number(std::sqrt(run0_dev), 2) +
+                     "; mean of the runs' estimates: " + format_number(std::sqrt(mean_dev), 2),
+                 "left graph",
+                 "the mean's error is the bias left from V = " + format_number(kInitialValue) +
+                     "; one run adds its noise"));
   }
 
   // "The TD method was consistently better than the MC method": at each tested episode the
@@ -262,10 +293,10 @@ Result td_vs_mc(const RunOptions& options) {
       const double z = est.standard_error() > 0 ? est.mean / est.standard_error() : 0.0;
       res.checks.push_back(significance_claim(
           "td-better-" + std::to_string(e), "best TD below best MC at episode " + std::to_string(e),
-          "TD consistently better",
+          kTdBetter,
           methods[td].label + " " + format_number(means[td].mean[e], 3) + " < " +
               methods[mc].label + " " + format_number(means[mc].mean[e], 3),
-          z, "Example 6.2", "paired difference " + format_number(est.mean, 2)));
+          z, kTdBetterSource, "paired difference " + format_number(est.mean, 2)));
     }
     // Exercise 6.5: TD at α = 0.15 goes down, then up again.
     const std::size_t k = 2;
@@ -279,11 +310,10 @@ Result td_vs_mc(const RunOptions& options) {
     const Summary est = summarize(d);
     const double z = est.standard_error() > 0 ? est.mean / est.standard_error() : 0.0;
     res.checks.push_back(significance_claim(
-        "td-0.15-rises", "TD α = 0.15: lowest error before the end, then up again",
-        "goes down, then up",
+        "td-0.15-rises", "TD α = 0.15: lowest error before the end, then up again", kRises,
         "lowest " + format_number(means[k].mean[low], 3) + " at episode " + std::to_string(low) +
             ", " + format_number(means[k].mean[kEpisodes], 3) + " at episode 100",
-        z, "Exercise 6.5",
+        z, kRisesSource,
         "rise from the lowest point to episode 100 " + format_number(est.mean, 2) +
             " (the lowest point is picked on the same runs: a small bias towards holding)",
         low < static_cast<std::size_t>(kEpisodes)));
