@@ -19,12 +19,23 @@ constexpr int kBookRuns = 30;
 constexpr int kEpisodes = 50;
 constexpr double kAlpha = 0.1;
 constexpr double kEpsilon = 0.1;
+constexpr int kShortest = 14;        // the shortest path S → G, marked on Figure 8.2's axis
 constexpr double kBookFirst = 1700;  // "about 1700 steps"
+constexpr const char* kExample = "Example 8.1";
 // "Reached ε-optimal performance": the first episode whose mean length is within 20% of the
 // exact expected length of an ε-greedy optimal agent.
 constexpr double kReachedFactor = 1.2;
 const std::vector<int> kPlanning{0, 5, 50};
 const std::vector<int> kBookEpisodesToOptimal{25, 5, 3};  // "about 25", "about five", "only three"
+
+// "about 25 (n = 0), 5 (n = 5), 3 (n = 50)".
+std::string episodes_to_optimal_text() {
+  std::string text = "about ";
+  for (std::size_t k = 0; k < kPlanning.size(); ++k)
+    text += (k == 0 ? "" : ", ") + std::to_string(kBookEpisodesToOptimal[k]) +
+            " (n = " + std::to_string(kPlanning[k]) + ")";
+  return text;
+}
 const std::vector<int> kTableEpisodes{1, 2, 3, 4, 5, 10, 15, 20, 25, 30, 40, 50};
 
 }  // namespace
@@ -40,10 +51,12 @@ ExperimentInfo dyna_maze_info() {
       "50 episodes: steps per episode, averaged over runs.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 0.1 s";
-  i.published = {{"shortest path", "14 steps", PublishedKind::exact, "Figure 8.2's axis"},
-                 {"first episode", "about 1700 steps", PublishedKind::text, "Example 8.1"},
-                 {"episodes to ε-optimal performance", "about 25 (n = 0), 5 (n = 5), 3 (n = 50)",
-                  PublishedKind::text, "Example 8.1"}};
+  i.published = {{"shortest path", std::to_string(kShortest) + " steps", PublishedKind::exact,
+                  "Figure 8.2's axis"},
+                 {"first episode", "about " + format_number(kBookFirst) + " steps",
+                  PublishedKind::text, kExample},
+                 {"episodes to ε-optimal performance", episodes_to_optimal_text(),
+                  PublishedKind::text, kExample}};
   i.run = [](const RunOptions& o) { return dyna_maze(o); };
   return i;
 }
@@ -60,9 +73,10 @@ Result dyna_maze(const RunOptions& options) {
                   {"step size", "α = 0.1"},
                   {"initial values", "Q = 0"},
                   {"episodes per run", std::to_string(kEpisodes)},
-                  {"runs", std::to_string(runs) + " (the book: 30)"},
-                  {"ε-optimal performance reached",
-                   "first episode whose mean length ≤ 1.2 × the exact ε-greedy optimal length"}};
+                  {"runs", std::to_string(runs) + " (the book: " + std::to_string(kBookRuns) + ")"},
+                  {"ε-optimal performance reached", "first episode whose mean length ≤ " +
+                                                        format_number(kReachedFactor) +
+                                                        " × the exact ε-greedy optimal length"}};
 
   const problems::Problem maze = problems::make_problem("gridworld:map=dyna-maze");
   const Mdp& m = maze.mdp;
@@ -80,8 +94,9 @@ Result dyna_maze(const RunOptions& options) {
   const double random_walk = -evaluate_policy(steps, uniform_policy(m)).value[start];
   const double eps_optimal =
       -evaluate_policy(steps, epsilon_greedy_policy(m, ref.optimal_rows, kEpsilon)).value[start];
-  res.checks.push_back(exact_check("shortest-path", "shortest path S → G (from V*(S) = γ^(L−1))",
-                                   14.0, shortest, 1e-9, "Figure 8.2 (its axis marks 14)"));
+  res.checks.push_back(
+      exact_check("shortest-path", "shortest path S → G (from V*(S) = γ^(L−1))", kShortest,
+                  shortest, 1e-9, "Figure 8.2 (its axis marks " + std::to_string(kShortest) + ")"));
 
   StageProgress progress(options, {1.0, 2.0, 6.0});
   std::vector<std::vector<double>> mean_length;
@@ -117,8 +132,8 @@ Result dyna_maze(const RunOptions& options) {
   plot.title = "Figure 8.2: steps per episode (episode 1 is left out, as in the book)";
   plot.x_label = "episodes";
   plot.y_label = "steps per episode";
-  plot.reference = 14.0;
-  plot.reference_label = "shortest path (14)";
+  plot.reference = kShortest;
+  plot.reference_label = "shortest path (" + std::to_string(kShortest) + ")";
   plot.y_min = 0.0;
   plot.y_max = 800.0;
   Table table;
@@ -155,13 +170,15 @@ Result dyna_maze(const RunOptions& options) {
     res.checks.push_back(
         statistical_check("first-episode", "first episode (n = 0): mean length", random_walk, 0.0,
                           "exact: expected hitting time of the uniform random walk", first, 0, 4));
-    res.checks.push_back(
-        info_row("first-episode-book", "the book's first episode", "about 1700",
-                 "expected " + format_number(random_walk, 4) + ", spread " +
-                     format_number(first.stddev, 4) + " per episode: 1700 lies " +
-                     format_number((kBookFirst - random_walk) / first.stddev, 2) +
-                     " standard deviations away",
-                 "Example 8.1", "one episode of a random walk: the book's ~1700 is a single draw"));
+    res.checks.push_back(info_row(
+        "first-episode-book", "the book's first episode", "about " + format_number(kBookFirst),
+        "expected " + format_number(random_walk, 4) + ", spread " + format_number(first.stddev, 4) +
+            " per episode: " + format_number(kBookFirst) + " lies " +
+            format_number((kBookFirst - random_walk) / first.stddev, 2) +
+            " standard deviations away",
+        kExample,
+        "one episode of a random walk: the book's ~" + format_number(kBookFirst) +
+            " is a single draw"));
     for (std::size_t k = 0; k < results.size(); ++k) {
       int reached = -1;
       for (int e = 2; e <= kEpisodes && reached < 0; ++e)
@@ -169,14 +186,14 @@ Result dyna_maze(const RunOptions& options) {
           reached = e;
       const int book = kBookEpisodesToOptimal[k];
       const int tol = std::max(1, static_cast<int>(std::lround(0.4 * book)));
-      res.checks.push_back(
-          claim_check("reached-" + std::to_string(kPlanning[k]),
-                      "n = " + std::to_string(kPlanning[k]) + ": episodes to ε-optimal performance",
-                      "about " + std::to_string(book),
-                      reached < 0 ? "not within 50 episodes" : std::to_string(reached),
-                      reached > 0 && std::abs(reached - book) <= tol, "Example 8.1",
-                      "'about N' taken as N ± " + std::to_string(tol) +
-                          "; reached = mean length ≤ 1.2 × " + format_number(eps_optimal, 4)));
+      res.checks.push_back(claim_check(
+          "reached-" + std::to_string(kPlanning[k]),
+          "n = " + std::to_string(kPlanning[k]) + ": episodes to ε-optimal performance",
+          "about " + std::to_string(book),
+          reached < 0 ? "not within 50 episodes" : std::to_string(reached),
+          reached > 0 && std::abs(reached - book) <= tol, kExample,
+          "'about N' taken as N ± " + std::to_string(tol) + "; reached = mean length ≤ " +
+              format_number(kReachedFactor) + " × " + format_number(eps_optimal, 4)));
     }
     for (std::size_t k = 0; k < results.size(); ++k) {
       std::vector<double> last;
