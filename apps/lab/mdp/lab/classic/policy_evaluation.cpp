@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/reference.hpp"
@@ -36,6 +37,38 @@ const std::vector<BookTable> kBook{{1,
                                     {0.0, -14.0, -20.0, -22.0, -14.0, -18.0, -20.0, -20.0, -20.0,
                                      -20.0, -18.0, -14.0, -22.0, -20.0, -14.0, 0.0}}};
 constexpr double kPrinted = 0.05;  // printed to one decimal: |true − printed| ≤ 0.05
+// Example 4.1: the greedy policy is optimal from this sweep on.
+constexpr int kGreedyOptimalFrom = 3;
+
+// The book's typography: a true minus sign.
+std::string book_number(double x) {
+  std::string text = format_number(x);
+  if (text.front() == '-') text.replace(0, 1, "−");
+  return text;
+}
+
+// The printed table for k sweeps (-1: ∞).
+const BookTable& book_table(int k) {
+  return *std::find_if(kBook.begin(), kBook.end(), [&](const BookTable& b) { return b.k == k; });
+}
+
+// The distinct values of the converged table other than the terminal 0, in the table's order
+// ("−14, −20, −22, −18") or, `sorted`, from the largest down ("−14, −18, −20, −22").
+std::string converged_values_text(bool sorted) {
+  std::vector<double> values;
+  for (double x : book_table(-1).v)
+    if (x != 0.0 && std::find(values.begin(), values.end(), x) == values.end()) values.push_back(x);
+  if (sorted) std::sort(values.begin(), values.end(), std::greater<>());
+  std::string text;
+  for (double x : values) text += (text.empty() ? "" : ", ") + book_number(x);
+  return text;
+}
+
+// "optimal from the third sweep on".
+std::string greedy_claim_text() {
+  static const char* const kOrdinals[] = {"zeroth", "first", "second", "third", "fourth"};
+  return std::string("optimal from the ") + kOrdinals[kGreedyOptimalFrom] + " sweep on";
+}
 
 std::string arrow(const std::string& action) {
   if (action == "left") return "←";
@@ -62,11 +95,14 @@ ExperimentInfo policy_evaluation_info() {
       "1, 2, 3, 10 sweeps and at convergence, and the greedy policy with respect to each.";
   i.default_runs = 0;
   i.typical_time = "instant";
+  std::string sweeps;
+  for (const BookTable& b : kBook)
+    if (b.k >= 0) sweeps += (sweeps.empty() ? "" : ", ") + std::to_string(b.k);
   i.published = {
-      {"values after k = 1, 2, 3, 10 sweeps and at convergence", "Figure 4.1's tables",
-       PublishedKind::exact, "printed to one decimal (±0.05)"},
-      {"converged values", "−14, −20, −22, −18", PublishedKind::exact, "Figure 4.1, k = ∞"},
-      {"greedy policies", "optimal from the third sweep on", PublishedKind::text, "Example 4.1"}};
+      {"values after k = " + sweeps + " sweeps and at convergence", "Figure 4.1's tables",
+       PublishedKind::exact, "printed to one decimal (±" + format_number(kPrinted) + ")"},
+      {"converged values", converged_values_text(false), PublishedKind::exact, "Figure 4.1, k = ∞"},
+      {"greedy policies", greedy_claim_text(), PublishedKind::text, "Example 4.1"}};
   i.run = [](const RunOptions& o) { return policy_evaluation(o); };
   return i;
 }
@@ -159,8 +195,7 @@ Result policy_evaluation(const RunOptions& options) {
     }
     res.tables.push_back(std::move(t));
     if (k >= 1 || k < 0) {
-      const BookTable& book =
-          *std::find_if(kBook.begin(), kBook.end(), [&](const BookTable& b) { return b.k == k; });
+      const BookTable& book = book_table(k);
       double dev = 0.0;
       for (int cell = 0; cell < 16; ++cell)
         dev = std::max(dev, std::abs(vk[cell_state(cell)] - book.v[cell]));
@@ -168,16 +203,16 @@ Result policy_evaluation(const RunOptions& options) {
                             "v_k after k = " + label(k) + " sweeps: max |Δ| over the 16 cells", 0.0,
                             dev, kPrinted + 1e-9,
                             "Figure 4.1's table for k = " + label(k) + " (printed to one decimal)");
-      c.published = k < 0 ? "−14, −18, −20, −22 (table)" : "table (1 decimal)";
+      c.published = k < 0 ? converged_values_text(true) + " (table)" : "table (1 decimal)";
       res.checks.push_back(std::move(c));
     }
-    const bool claimed = k >= 3 || k < 0;
+    const bool claimed = k >= kGreedyOptimalFrom || k < 0;
     Check g = claim_check(
         "greedy-k-" + (k < 0 ? std::string("inf") : std::to_string(k)),
         "greedy policy w.r.t. v_" + label(k), claimed ? "optimal" : "(not claimed)",
         not_optimal == 0 ? std::string("optimal")
                          : "not optimal in " + std::to_string(not_optimal) + " states",
-        not_optimal == 0, "Example 4.1: optimal from the third sweep on",
+        not_optimal == 0, "Example 4.1: " + greedy_claim_text(),
         "every greedy action (ties included) is an optimal action of the exact solution");
     if (!claimed) g.kind = CheckKind::info, g.pass.reset();
     res.checks.push_back(std::move(g));
@@ -210,9 +245,15 @@ Result policy_evaluation(const RunOptions& options) {
       "Greedy ties are exact up to rounding (1e-9 relative); the figure draws every tied action. "
       "Some optimal actions are not greedy with respect to v_π (several moves are equally "
       "short); the claim is that every greedy action is optimal.");
-  res.notes.push_back(
-      "k = 2: the value −1.75 is printed −1.7 in the book and −1.8 here; both are within the "
-      "printed precision.");
+  {
+    // Cell 1 after two sweeps: a tie the book rounds one way and mdplab the other.
+    const double v21 = v[2][cell_state(1)];
+    std::string here = format_fixed(v21, 1);
+    if (here.front() == '-') here.replace(0, 1, "−");
+    res.notes.push_back("k = 2: the value " + book_number(v21) + " is printed " +
+                        book_number(book_table(2).v[1]) + " in the book and " + here +
+                        " here; both are within the printed precision.");
+  }
   res.seconds = clock.seconds();
   return res;
 }
