@@ -22,12 +22,48 @@ std::string card(int d) {
   return d == 1 ? "A" : std::to_string(d);
 }
 
-// Figure 5.2's π*: whether the book sticks on `sum` against dealer card `d` (1 = ace).
+// Figure 5.2's π*: the player sums and dealer cards (1 = ace) on which the book sticks; it
+// hits on every other decision (sums 12 … 21).
+struct StickRegion {
+  bool usable;
+  int sum_from, sum_to, dealer_from, dealer_to;
+};
+constexpr StickRegion kBookSticks[] = {{true, 19, 21, 1, 10},
+                                       {true, 18, 18, 2, 8},
+                                       {false, 17, 21, 1, 10},
+                                       {false, 13, 16, 2, 6},
+                                       {false, 12, 12, 4, 6}};
+
+// Whether the book sticks on `sum` against dealer card `d`.
 bool book_sticks(int sum, int d, bool usable) {
-  if (usable) return sum >= 19 || (sum == 18 && d >= 2 && d <= 8);
-  if (sum >= 17) return true;
-  if (sum >= 13) return d >= 2 && d <= 6;
-  return sum == 12 && d >= 4 && d <= 6;
+  for (const StickRegion& r : kBookSticks)
+    if (r.usable == usable && sum >= r.sum_from && sum <= r.sum_to && d >= r.dealer_from &&
+        d <= r.dealer_to)
+      return true;
+  return false;
+}
+
+// "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 vs 2–6, 12 vs
+// 4–6": each hand's regions, the one against every dealer card first.
+std::string book_policy_text() {
+  std::string text;
+  for (bool usable : {true, false}) {
+    std::vector<std::string> parts;
+    for (const StickRegion& r : kBookSticks) {
+      if (r.usable != usable) continue;
+      if (r.dealer_from == 1 && r.dealer_to == 10) {
+        parts.push_back("stick on " + std::to_string(r.sum_from) + "+");
+        continue;
+      }
+      std::string sums = std::to_string(r.sum_from);
+      if (r.sum_to != r.sum_from) sums += "–" + std::to_string(r.sum_to);
+      parts.push_back(sums + " vs " + card(r.dealer_from) + "–" + card(r.dealer_to));
+    }
+    text += std::string(text.empty() ? "" : "; ") + (usable ? "usable ace: " : "no usable ace: ");
+    for (std::size_t j = 0; j < parts.size(); ++j)
+      text += (j == 0 ? "" : parts.size() == 2 ? ", and " : ", ") + parts[j];
+  }
+  return text;
 }
 
 }  // namespace
@@ -44,10 +80,8 @@ ExperimentInfo blackjack_info() {
       "book's π* first.";
   i.default_runs = kDefaultRuns;
   i.typical_time = "about 3 s";
-  i.published = {{"π* (Figure 5.2)",
-                  "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 "
-                  "vs 2–6, 12 vs 4–6",
-                  PublishedKind::exact, "Figure 5.2, checked against the exact optimum"},
+  i.published = {{"π* (Figure 5.2)", book_policy_text(), PublishedKind::exact,
+                  "Figure 5.2, checked against the exact optimum"},
                  {"Monte Carlo ES", "finds π*", PublishedKind::text, "Example 5.3"}};
   i.run = [](const RunOptions& o) { return blackjack(o); };
   return i;
