@@ -16,6 +16,12 @@ constexpr int kEpisodes = 300;
 constexpr double kAlpha = 0.1;
 constexpr double kEpsilon = 0.1;
 constexpr double kOptimal = kEpsilon / 2;  // ε-greedy with "right" greedy goes left ε/2 of the time
+constexpr double kFirstEpisode = 0.5;      // all Q = 0: the first choice at A is a coin toss
+
+// A fraction as the figure shows it: "5%".
+std::string percent(double p) {
+  return format_number(100 * p) + "%";
+}
 // Readings of Figure 6.5.
 const FigureReading kQPeak{"Q-learning's peak", 0.70, 0.08, "Figure 6.5", true};
 const FigureReading kQEnd{"Q-learning at episode 300", 0.10, 0.05, "Figure 6.5", true};
@@ -39,17 +45,19 @@ ExperimentInfo max_bias_info() {
       "the percentage of runs going left from A in each episode.";
   i.default_runs = kBookRuns;
   i.typical_time = "about 0.3 s";
-  i.published = {
-      {"left in episode 1 (both methods)", "50%", PublishedKind::exact, "all Q = 0, random ties"},
-      {"left under the optimal ε-greedy policy", "5%", PublishedKind::exact, "ε/2, Figure 6.5"},
-      as_published(kQPeak),
-      as_published(kQEnd),
-      as_published(kDoubleEnd),
-      {"Q-learning early on", "left much more often than right", PublishedKind::text,
-       "Figure 6.5 caption"},
-      {"Q-learning", "always significantly above 5%", PublishedKind::text, "Figure 6.5 caption"},
-      {"Double Q-learning", "essentially unaffected by the bias", PublishedKind::text,
-       "Figure 6.5 caption"}};
+  i.published = {{"left in episode 1 (both methods)", percent(kFirstEpisode), PublishedKind::exact,
+                  "all Q = 0, random ties"},
+                 {"left under the optimal ε-greedy policy", percent(kOptimal), PublishedKind::exact,
+                  "ε/2, Figure 6.5"},
+                 as_published(kQPeak),
+                 as_published(kQEnd),
+                 as_published(kDoubleEnd),
+                 {"Q-learning early on", "left much more often than right", PublishedKind::text,
+                  "Figure 6.5 caption"},
+                 {"Q-learning", "always significantly above " + percent(kOptimal),
+                  PublishedKind::text, "Figure 6.5 caption"},
+                 {"Double Q-learning", "essentially unaffected by the bias", PublishedKind::text,
+                  "Figure 6.5 caption"}};
   i.run = [](const RunOptions& o) { return max_bias(o); };
   return i;
 }
@@ -148,7 +156,7 @@ Result max_bias(const RunOptions& options) {
   for (std::size_t k = 0; k < left.size(); ++k)
     res.checks.push_back(statistical_check(
         std::string(k == 0 ? "q" : "double-q") + "-episode-1", names[k] + ": left in episode 1",
-        0.5, 0.0, "exact: all Q = 0, ties broken at random", p_at(k, 1), 0));
+        kFirstEpisode, 0.0, "exact: all Q = 0, ties broken at random", p_at(k, 1), 0));
   if (!left.empty()) {
     int peak = 1;
     for (int e = 2; e <= kEpisodes; ++e)
@@ -162,8 +170,8 @@ Result max_bias(const RunOptions& options) {
         "q-prefers-left", "Q-learning: left more often than right early on",
         "initially much more often left than right",
         format_fixed(100 * pk.mean, 1) + "% left at episode " + std::to_string(peak),
-        (pk.mean - 0.5) / std::max(pk.standard_error(), 1e-300), "Figure 6.5 caption",
-        "the peak's excess over 50%"));
+        (pk.mean - kFirstEpisode) / std::max(pk.standard_error(), 1e-300), "Figure 6.5 caption",
+        "the peak's excess over " + percent(kFirstEpisode)));
     res.checks.push_back(reading_check("q-episode-300", "Q-learning: left in episode 300", kQEnd,
                                        p_at(0, kEpisodes), kBookRuns));
     // "Always takes it significantly more often than the 5% minimum": the smallest margin over
@@ -176,8 +184,9 @@ Result max_bias(const RunOptions& options) {
       if (z < worst) worst = z, at = e;
     }
     res.checks.push_back(significance_claim(
-        "q-above-optimal", "Q-learning: left more often than the optimal 5%, every episode",
-        "always significantly more than 5%",
+        "q-above-optimal",
+        "Q-learning: left more often than the optimal " + percent(kOptimal) + ", every episode",
+        "always significantly more than " + percent(kOptimal),
         "lowest " + format_fixed(100 * p_at(0, at).mean, 1) + "% (episode " + std::to_string(at) +
             ")",
         worst, "Figure 6.5 caption", "the smallest margin over the 300 episodes"));
@@ -192,16 +201,18 @@ Result max_bias(const RunOptions& options) {
     int at = 1;
     for (int e = 1; e <= kEpisodes; ++e) {
       const Summary p = p_at(1, e);
-      const double z = (p.mean - 0.5) / std::max(p.standard_error(), 1e-300);
+      const double z = (p.mean - kFirstEpisode) / std::max(p.standard_error(), 1e-300);
       if (z > worst) worst = z, at = e;
     }
     res.checks.push_back(claim_check(
-        "double-q-unbiased", "Double Q-learning: never drawn left beyond the first episode's 50%",
+        "double-q-unbiased",
+        "Double Q-learning: never drawn left beyond the first episode's " + percent(kFirstEpisode),
         "essentially unaffected by the bias",
         "highest " + format_fixed(100 * p_at(1, at).mean, 1) + "% (episode " + std::to_string(at) +
             ")",
         worst <= 3.0, "Figure 6.5 caption",
-        "largest excess over 50% = " + format_number(worst, 3) + " SE (holds if ≤ 3 SE)"));
+        "largest excess over " + percent(kFirstEpisode) + " = " + format_number(worst, 3) +
+            " SE (holds if ≤ 3 SE)"));
   }
   // How Q-learning's peak depends on the number of B's actions.
   if (left.size() == 2) {
