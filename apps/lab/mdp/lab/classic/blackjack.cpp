@@ -22,6 +22,10 @@ std::string card(int d) {
   return d == 1 ? "A" : std::to_string(d);
 }
 
+// Figure 5.2's decision states: usable ace or not × player sum 12 … 21 × dealer card A … 10.
+constexpr int kStates = 2 * 10 * 10;
+const std::string kStatesText = std::to_string(kStates);
+
 // Figure 5.2's π*: the player sums and dealer cards (1 = ace) on which the book sticks; it
 // hits on every other decision (sums 12 … 21).
 struct StickRegion {
@@ -123,7 +127,7 @@ Result blackjack(const RunOptions& options) {
         book_agree += ref.optimal_rows[s] == std::vector<RowIndex>{row};
       }
   res.checks.push_back(exact_check("book-policy", "Figure 5.2's π* vs the exact optimum (states)",
-                                   200, book_agree, 0.0, "Figure 5.2, transcribed", 3));
+                                   kStates, book_agree, 0.0, "Figure 5.2, transcribed", 3));
 
   // Monte Carlo ES, with each run's visit counts (for the standard errors of its Q).
   std::vector<std::vector<std::int64_t>> visits(static_cast<std::size_t>(runs));
@@ -142,8 +146,8 @@ Result blackjack(const RunOptions& options) {
       const double v = std::max(q[layout.begin(s)], q[layout.begin(s) + 1]);
       ss += (v - ref.v[s]) * (v - ref.v[s]);
     }
-    agree = same / 200.0;
-    rms = std::sqrt(ss / 200.0);
+    agree = same / static_cast<double>(kStates);
+    rms = std::sqrt(ss / kStates);
   };
   LearnerConfig config;
   config.algorithm = "mc-es";
@@ -181,7 +185,7 @@ Result blackjack(const RunOptions& options) {
   for (const auto& a : agreement) reached = std::min(reached, a.size());
   Plot pa;
   pa.id = "agreement";
-  pa.title = "Monte Carlo ES: greedy policy agreeing with π* (200 decision states)";
+  pa.title = "Monte Carlo ES: greedy policy agreeing with π* (" + kStatesText + " decision states)";
   pa.x_label = "episodes";
   pa.y_label = "% of states where the greedy action is optimal";
   pa.log_x = true;
@@ -191,7 +195,7 @@ Result blackjack(const RunOptions& options) {
   pv.id = "value-error";
   pv.title = "Monte Carlo ES: RMS error of V = max_a Q against V*";
   pv.x_label = "episodes";
-  pv.y_label = "RMS error over the 200 decision states";
+  pv.y_label = "RMS error over the " + kStatesText + " decision states";
   pv.log_x = pv.log_y = true;
   Curve ca{"mean over runs", {}, {}, {}, {}}, cv{"mean over runs", {}, {}, {}, {}};
   Table ct;
@@ -255,14 +259,15 @@ Result blackjack(const RunOptions& options) {
       if (gap / se > widest) widest = gap / se, widest_at = m.state_name(s);
     }
     agree_final.push_back(same);
-    rms_final.push_back(std::sqrt(ss / 200.0));
+    rms_final.push_back(std::sqrt(ss / kStates));
     max_final.push_back(mx);
   }
   const Summary ea = summarize(agree_final), er = summarize(rms_final), em = summarize(max_final);
   res.checks.push_back(claim_check(
-      "mc-es-policy", "Monte Carlo ES's greedy policy vs π*", "π* (200 of 200 states)",
-      format_number(ea.mean, 4) + " ± " + format_number(ea.standard_error(), 2) +
-          " of 200 (mean over runs)",
+      "mc-es-policy", "Monte Carlo ES's greedy policy vs π*",
+      "π* (" + kStatesText + " of " + kStatesText + " states)",
+      format_number(ea.mean, 4) + " ± " + format_number(ea.standard_error(), 2) + " of " +
+          kStatesText + " (mean over runs)",
       near_ties == disagreements, "Example 5.3",
       std::to_string(disagreements) + " disagreements over " + std::to_string(runs) + " runs, " +
           std::to_string(near_ties) +
@@ -271,7 +276,7 @@ Result blackjack(const RunOptions& options) {
           (widest_at.empty() ? ""
                              : "; widest " + format_number(widest, 3) + " SE at " + widest_at)));
   res.checks.push_back(info_row(
-      "value-rms", "V = max_a Q vs V*: RMS over the 200 states", "0 (V*)",
+      "value-rms", "V = max_a Q vs V*: RMS over the " + kStatesText + " states", "0 (V*)",
       format_number(er.mean, 3) + " ± " + format_number(er.standard_error(), 2), "exact optimum",
       "first-visit averages also include the returns of early, "
       "worse policies, which biases Q low"));
@@ -315,8 +320,8 @@ Result blackjack(const RunOptions& options) {
   }
   res.notes.push_back(
       "Sums below 12 are not decision states (hitting is always right there); the model folds "
-      "those hits into its start distribution, so exploring starts cover the book's 200 states "
-      "(and the 10 natural hands, which have one action).");
+      "those hits into its start distribution, so exploring starts cover the book's " +
+      kStatesText + " states (and the 10 natural hands, which have one action).");
   res.seconds = clock.seconds();
   return res;
 }
