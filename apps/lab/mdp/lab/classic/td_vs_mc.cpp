@@ -23,6 +23,7 @@ constexpr const char* kTrueValues = "1/6 … 5/6";
 constexpr const char* kInitialRmsFormula = "√(1/18)";
 const double kInitialRms = std::sqrt(1.0 / 18.0);
 constexpr double kFirstChange = 0.05;
+constexpr const char* kFirstChangeSource = "Exercise 6.3";
 // The statements of the text the claims test, and where they are.
 constexpr const char* kTdBetter = "TD consistently better";
 constexpr const char* kTdBetterSource = "Example 6.2";
@@ -76,7 +77,7 @@ ExperimentInfo td_vs_mc_info() {
        std::string(kInitialRmsFormula) + " = " + format_number(kInitialRms), PublishedKind::exact,
        initial_against_true("vs")},
       {"estimates changed by the first episode", first_change_text(""), PublishedKind::exact,
-       "Exercise 6.3"},
+       kFirstChangeSource},
       {"TD vs MC", kTdBetter, PublishedKind::text, kTdBetterSource},
       {"TD α = 0.15", "error " + std::string(kRises) + " again", PublishedKind::text, kRisesSource},
       {"estimates after 100 episodes", std::string(kCloseToTrue) + " " + kTrueValues,
@@ -222,7 +223,7 @@ Result td_vs_mc(const RunOptions& options) {
         first_change_text("the book's run: "),
         "one, by " + format_number(kFirstChange) + ", in " + std::to_string(one_change) + " of " +
             std::to_string(runs) + " runs (" + run0 + ")",
-        one_change == runs, "Exercise 6.3",
+        one_change == runs, kFirstChangeSource,
         "every TD error is 0 until the walk ends (V = " + format_number(kInitialValue) +
             " everywhere, reward 0), then α·(r − " + format_number(kInitialValue) + ") = ±" +
             format_number(kFirstChange) + " at A or E"));
