@@ -18,6 +18,14 @@ constexpr double kEpsilon = 0.1;
 constexpr double kOptimal = kEpsilon / 2;  // ε-greedy with "right" greedy goes left ε/2 of the time
 constexpr double kFirstEpisode = 0.5;      // all Q = 0: the first choice at A is a coin toss
 
+// A count with its thousands set apart ("10 000").
+std::string grouped(int n) {
+  std::string text = std::to_string(n);
+  for (int i = static_cast<int>(text.size()) - 3; i > 0; i -= 3)
+    text.insert(static_cast<std::size_t>(i), " ");
+  return text;
+}
+
 // A fraction as the figure shows it: "5%".
 std::string percent(double p) {
   return format_number(100 * p) + "%";
@@ -79,7 +87,7 @@ Result max_bias(const RunOptions& options) {
       {"step size", "α = 0.1"},
       {"initial values", "Q = 0"},
       {"episodes per run", std::to_string(kEpisodes)},
-      {"runs", std::to_string(runs) + " (the book: 10 000)"}};
+      {"runs", std::to_string(runs) + " (the book: " + grouped(kBookRuns) + ")"}};
 
   const Mdp m = problems::max_bias(params);
   const MdpEnvironment env(m);
