@@ -101,4 +101,13 @@ TEST_CASE("the cart-pole study runs as a named experiment", "[experiment][classi
   REQUIRE(r.plots.size() == 1);
   REQUIRE(r.plots[0].curves.size() == 4);
   CHECK(r.plots[0].curves[0].y.size() == 1000);
+  // CartPole-v0's threshold, as listed and as every row shows it.
+  const auto& published = classic::find_classic_experiment("cartpole").published;
+  REQUIRE(published.size() == 1);
+  CHECK(published[0].value == "average return ≥ 195 over 100 consecutive episodes");
+  CHECK(r.plots[0].reference_label == "CartPole-v0 solved (195)");
+  for (const auto& c : r.checks) {
+    CHECK(c.published == "195 (solved)");
+    CHECK(c.published_value == 195.0);
+  }
 }

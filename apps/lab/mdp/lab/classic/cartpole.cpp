@@ -7,7 +7,9 @@ namespace mdp::classic {
 namespace {
 
 constexpr int kDefaultRuns = 20;
-constexpr double kSolved = 195.0;  // CartPole-v0's reward threshold (100-episode average)
+constexpr double kSolved = 195.0;   // CartPole-v0's reward threshold (100-episode average)
+constexpr int kSolvedWindow = 100;  // the consecutive episodes it averages over
+const std::string kSolvedText = format_number(kSolved);
 
 }  // namespace
 
@@ -24,7 +26,9 @@ ExperimentInfo cartpole_info() {
       "own options (bins, episodes, ε, …).";
   i.default_runs = kDefaultRuns;
   i.typical_time = "about 1 s";
-  i.published = {{"CartPole-v0 solved", "average return ≥ 195 over 100 consecutive episodes",
+  i.published = {{"CartPole-v0 solved",
+                  "average return ≥ " + kSolvedText + " over " + std::to_string(kSolvedWindow) +
+                      " consecutive episodes",
                   PublishedKind::text, "Gymnasium's CartPole-v0 reward threshold"}};
   i.run = [](const RunOptions& o) { return cartpole(o); };
   return i;
@@ -69,12 +73,13 @@ Result cartpole(const RunOptions& options) {
   plot.x_label = "episodes";
   plot.y_label = "return";
   plot.reference = kSolved;
-  plot.reference_label = "CartPole-v0 solved (195)";
+  plot.reference_label = "CartPole-v0 solved (" + kSolvedText + ")";
   Table summary;
   summary.id = "summary";
   summary.title = "Last-window return, threshold, greedy test";
-  summary.columns = {"configuration", "last-window return (95% CI)", "first episode at 195",
-                     "greedy length", "greedy solves every test"};
+  summary.columns = {"configuration", "last-window return (95% CI)",
+                     "first episode at " + kSolvedText, "greedy length",
+                     "greedy solves every test"};
   for (const auto& c : r.configs) {
     Curve curve;
     curve.name = c.label;
@@ -91,13 +96,14 @@ Result cartpole(const RunOptions& options) {
                                 : text_cell("never"),
          number_cell(c.greedy_length, 4),
          text_cell(std::to_string(c.greedy_solved_runs) + " / " + std::to_string(runs))});
-    Check row = info_row("final-" + c.label, c.label + ": last-window return", "195 (solved)",
-                         format_number(c.final_return, 4) + " ± " +
-                             format_number(c.final_return_ci, 2) + " (95% CI)",
-                         "Gymnasium's CartPole-v0 threshold",
-                         c.episodes_to_195 >= 0
-                             ? "reaches 195 at episode " + std::to_string(c.episodes_to_195)
-                             : "does not reach 195 within the episodes run");
+    Check row =
+        info_row("final-" + c.label, c.label + ": last-window return", kSolvedText + " (solved)",
+                 format_number(c.final_return, 4) + " ± " + format_number(c.final_return_ci, 2) +
+                     " (95% CI)",
+                 "Gymnasium's CartPole-v0 threshold",
+                 c.episodes_to_195 >= 0
+                     ? "reaches " + kSolvedText + " at episode " + std::to_string(c.episodes_to_195)
+                     : "does not reach " + kSolvedText + " within the episodes run");
     row.measured_value = c.final_return;
     row.published_value = kSolved;
     res.checks.push_back(std::move(row));
