@@ -22,12 +22,52 @@ std::string card(int d) {
   return d == 1 ? "A" : std::to_string(d);
 }
 
-// Figure 5.2's π*: whether the book sticks on `sum` against dealer card `d` (1 = ace).
+// Figure 5.2's decision states: usable ace or not × player sum 12 … 21 × dealer card A … 10.
+constexpr int kStates = 2 * 10 * 10;
+const std::string kStatesText = std::to_string(kStates);
+
+// Figure 5.2's π*: the player sums and dealer cards (1 = ace) on which the book sticks; it
+// hits on every other decision (sums 12 … 21).
+struct StickRegion {
+  bool usable;
+  int sum_from, sum_to, dealer_from, dealer_to;
+};
+constexpr StickRegion kBookSticks[] = {{true, 19, 21, 1, 10},
+                                       {true, 18, 18, 2, 8},
+                                       {false, 17, 21, 1, 10},
+                                       {false, 13, 16, 2, 6},
+                                       {false, 12, 12, 4, 6}};
+
+// Whether the book sticks on `sum` against dealer card `d`.
 bool book_sticks(int sum, int d, bool usable) {
-  if (usable) return sum >= 19 || (sum == 18 && d >= 2 && d <= 8);
-  if (sum >= 17) return true;
-  if (sum >= 13) return d >= 2 && d <= 6;
-  return sum == 12 && d >= 4 && d <= 6;
+  for (const StickRegion& r : kBookSticks)
+    if (r.usable == usable && sum >= r.sum_from && sum <= r.sum_to && d >= r.dealer_from &&
+        d <= r.dealer_to)
+      return true;
+  return false;
+}
+
+// "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 vs 2–6, 12 vs
+// 4–6": each hand's regions, the one against every dealer card first.
+std::string book_policy_text() {
+  std::string text;
+  for (bool usable : {true, false}) {
+    std::vector<std::string> parts;
+    for (const StickRegion& r : kBookSticks) {
+      if (r.usable != usable) continue;
+      if (r.dealer_from == 1 && r.dealer_to == 10) {
+        parts.push_back("stick on " + std::to_string(r.sum_from) + "+");
+        continue;
+      }
+      std::string sums = std::to_string(r.sum_from);
+      if (r.sum_to != r.sum_from) sums += "–" + std::to_string(r.sum_to);
+      parts.push_back(sums + " vs " + card(r.dealer_from) + "–" + card(r.dealer_to));
+    }
+    text += std::string(text.empty() ? "" : "; ") + (usable ? "usable ace: " : "no usable ace: ");
+    for (std::size_t j = 0; j < parts.size(); ++j)
+      text += (j == 0 ? "" : parts.size() == 2 ? ", and " : ", ") + parts[j];
+  }
+  return text;
 }
 
 }  // namespace
@@ -44,10 +84,8 @@ ExperimentInfo blackjack_info() {
       "book's π* first.";
   i.default_runs = kDefaultRuns;
   i.typical_time = "about 3 s";
-  i.published = {{"π* (Figure 5.2)",
-                  "usable ace: stick on 19+, and 18 vs 2–8; no usable ace: stick on 17+, 13–16 "
-                  "vs 2–6, 12 vs 4–6",
-                  PublishedKind::exact, "Figure 5.2, checked against the exact optimum"},
+  i.published = {{"π* (Figure 5.2)", book_policy_text(), PublishedKind::exact,
+                  "Figure 5.2, checked against the exact optimum"},
                  {"Monte Carlo ES", "finds π*", PublishedKind::text, "Example 5.3"}};
   i.run = [](const RunOptions& o) { return blackjack(o); };
   return i;
@@ -89,7 +127,7 @@ Result blackjack(const RunOptions& options) {
         book_agree += ref.optimal_rows[s] == std::vector<RowIndex>{row};
       }
   res.checks.push_back(exact_check("book-policy", "Figure 5.2's π* vs the exact optimum (states)",
-                                   200, book_agree, 0.0, "Figure 5.2, transcribed", 3));
+                                   kStates, book_agree, 0.0, "Figure 5.2, transcribed", 3));
 
   // Monte Carlo ES, with each run's visit counts (for the standard errors of its Q).
   std::vector<std::vector<std::int64_t>> visits(static_cast<std::size_t>(runs));
@@ -108,8 +146,8 @@ Result blackjack(const RunOptions& options) {
       const double v = std::max(q[layout.begin(s)], q[layout.begin(s) + 1]);
       ss += (v - ref.v[s]) * (v - ref.v[s]);
     }
-    agree = same / 200.0;
-    rms = std::sqrt(ss / 200.0);
+    agree = same / static_cast<double>(kStates);
+    rms = std::sqrt(ss / kStates);
   };
   LearnerConfig config;
   config.algorithm = "mc-es";
@@ -147,7 +185,7 @@ Result blackjack(const RunOptions& options) {
   for (const auto& a : agreement) reached = std::min(reached, a.size());
   Plot pa;
   pa.id = "agreement";
-  pa.title = "Monte Carlo ES: greedy policy agreeing with π* (200 decision states)";
+  pa.title = "Monte Carlo ES: greedy policy agreeing with π* (" + kStatesText + " decision states)";
   pa.x_label = "episodes";
   pa.y_label = "% of states where the greedy action is optimal";
   pa.log_x = true;
@@ -157,7 +195,7 @@ Result blackjack(const RunOptions& options) {
   pv.id = "value-error";
   pv.title = "Monte Carlo ES: RMS error of V = max_a Q against V*";
   pv.x_label = "episodes";
-  pv.y_label = "RMS error over the 200 decision states";
+  pv.y_label = "RMS error over the " + kStatesText + " decision states";
   pv.log_x = pv.log_y = true;
   Curve ca{"mean over runs", {}, {}, {}, {}}, cv{"mean over runs", {}, {}, {}, {}};
   Table ct;
@@ -221,14 +259,15 @@ Result blackjack(const RunOptions& options) {
       if (gap / se > widest) widest = gap / se, widest_at = m.state_name(s);
     }
     agree_final.push_back(same);
-    rms_final.push_back(std::sqrt(ss / 200.0));
+    rms_final.push_back(std::sqrt(ss / kStates));
     max_final.push_back(mx);
   }
   const Summary ea = summarize(agree_final), er = summarize(rms_final), em = summarize(max_final);
   res.checks.push_back(claim_check(
-      "mc-es-policy", "Monte Carlo ES's greedy policy vs π*", "π* (200 of 200 states)",
-      format_number(ea.mean, 4) + " ± " + format_number(ea.standard_error(), 2) +
-          " of 200 (mean over runs)",
+      "mc-es-policy", "Monte Carlo ES's greedy policy vs π*",
+      "π* (" + kStatesText + " of " + kStatesText + " states)",
+      format_number(ea.mean, 4) + " ± " + format_number(ea.standard_error(), 2) + " of " +
+          kStatesText + " (mean over runs)",
       near_ties == disagreements, "Example 5.3",
       std::to_string(disagreements) + " disagreements over " + std::to_string(runs) + " runs, " +
           std::to_string(near_ties) +
@@ -237,7 +276,7 @@ Result blackjack(const RunOptions& options) {
           (widest_at.empty() ? ""
                              : "; widest " + format_number(widest, 3) + " SE at " + widest_at)));
   res.checks.push_back(info_row(
-      "value-rms", "V = max_a Q vs V*: RMS over the 200 states", "0 (V*)",
+      "value-rms", "V = max_a Q vs V*: RMS over the " + kStatesText + " states", "0 (V*)",
       format_number(er.mean, 3) + " ± " + format_number(er.standard_error(), 2), "exact optimum",
       "first-visit averages also include the returns of early, "
       "worse policies, which biases Q low"));
@@ -281,8 +320,8 @@ Result blackjack(const RunOptions& options) {
   }
   res.notes.push_back(
       "Sums below 12 are not decision states (hitting is always right there); the model folds "
-      "those hits into its start distribution, so exploring starts cover the book's 200 states "
-      "(and the 10 natural hands, which have one action).");
+      "those hits into its start distribution, so exploring starts cover the book's " +
+      kStatesText + " states (and the 10 natural hands, which have one action).");
   res.seconds = clock.seconds();
   return res;
 }
