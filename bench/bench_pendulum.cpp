@@ -3,8 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "mdp/solve/solver.hpp"
 #include "mdp/problems/pendulum_model.hpp"
+#include "mdp/solve/solver.hpp"
 
 namespace {
 

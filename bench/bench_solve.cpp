@@ -31,9 +31,9 @@
 #include <sstream>
 #include <string>
 
-#include "mdp/solve/solver.hpp"
 #include "mdp/problems/forest.hpp"
 #include "mdp/problems/gridworld.hpp"
+#include "mdp/solve/solver.hpp"
 
 // ---- heap accounting ------------------------------------------------------------------------
 

@@ -37,11 +37,11 @@
 #include <string>
 #include <vector>
 
+#include "mdp/problems/random_mdp.hpp"
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/value_iteration.hpp"
 #include "mdp/util/huge_pages.hpp"
 #include "mdp/util/random.hpp"
-#include "mdp/problems/random_mdp.hpp"
 
 namespace {
 

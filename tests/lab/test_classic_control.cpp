@@ -18,9 +18,9 @@
 #include "mdp/lab/classic/epsilon_soft.hpp"
 #include "mdp/lab/classic/max_bias.hpp"
 #include "mdp/model/policy.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/problems/recycling_robot.hpp"
 
 using mdptest::require_pass;
 

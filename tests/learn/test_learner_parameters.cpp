@@ -5,8 +5,8 @@
 #include "mdp/learn/learner.hpp"
 #include "mdp/learn/learner_parameters.hpp"
 #include "mdp/model/error.hpp"
-#include "mdp/util/parameters.hpp"
 #include "mdp/problems/registry.hpp"
+#include "mdp/util/parameters.hpp"
 
 TEST_CASE("learners refuse the settings they do not declare, as problems do",
           "[util][parameters][learn]") {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "mdp/problems/blackjack.hpp"
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/registry.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

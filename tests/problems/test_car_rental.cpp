@@ -8,8 +8,8 @@
 
 #include "mdp/model/mdp.hpp"
 #include "mdp/problems/car_rental.hpp"
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/registry.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 

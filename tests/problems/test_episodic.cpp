@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "mdp/model/policy.hpp"
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/recycling_robot.hpp"
 #include "mdp/problems/registry.hpp"
 #include "mdp/problems/windy_gridworld.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "mdp/model/policy.hpp"
+#include "mdp/problems/registry.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
 #include "problems/dp_reference.hpp"
-#include "mdp/problems/registry.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

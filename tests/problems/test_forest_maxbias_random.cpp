@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "mdp/model/error.hpp"
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/forest.hpp"
 #include "mdp/problems/max_bias.hpp"
 #include "mdp/problems/random_mdp.hpp"
 #include "mdp/problems/registry.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 

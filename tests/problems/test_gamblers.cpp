@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/gamblers.hpp"
 #include "mdp/problems/registry.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

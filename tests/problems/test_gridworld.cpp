@@ -11,9 +11,9 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/model/policy.hpp"
-#include "problems/dp_reference.hpp"
 #include "mdp/problems/gridworld.hpp"
 #include "mdp/problems/registry.hpp"
+#include "problems/dp_reference.hpp"
 
 using namespace mdp;
 using mdptest::state_named;

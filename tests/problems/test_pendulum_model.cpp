@@ -13,10 +13,10 @@
 #include <cmath>
 
 #include "mdp/model/error.hpp"
-#include "mdp/solve/value_iteration.hpp"
 #include "mdp/problems/pendulum_model.hpp"
 #include "mdp/problems/pendulum_sysid.hpp"
 #include "mdp/problems/registry.hpp"
+#include "mdp/solve/value_iteration.hpp"
 
 using namespace mdp::problems;
 

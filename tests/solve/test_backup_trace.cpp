@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "mdp/model/error.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 #include "mdp/solve/backup_trace.hpp"
 #include "mdp/solve/policy_iteration.hpp"
 #include "mdp/solve/value_iteration.hpp"
-#include "mdp/problems/recycling_robot.hpp"
 #include "support/random_mdp.hpp"
 
 using namespace mdp;

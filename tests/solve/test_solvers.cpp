@@ -5,12 +5,12 @@
 
 #include "mdp/model/builder.hpp"
 #include "mdp/model/error.hpp"
+#include "mdp/problems/recycling_robot.hpp"
 #include "mdp/solve/finite_horizon.hpp"
 #include "mdp/solve/linear_programming.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/q_values.hpp"
 #include "mdp/solve/solver.hpp"
-#include "mdp/problems/recycling_robot.hpp"
 #include "support/random_mdp.hpp"
 
 using namespace mdp;

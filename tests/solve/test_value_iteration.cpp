@@ -3,8 +3,8 @@
 
 #include "mdp/model/builder.hpp"
 #include "mdp/model/error.hpp"
-#include "mdp/solve/value_iteration.hpp"
 #include "mdp/problems/recycling_robot.hpp"
+#include "mdp/solve/value_iteration.hpp"
 
 using namespace mdp;
 

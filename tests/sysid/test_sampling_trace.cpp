@@ -6,8 +6,8 @@
 #include <catch2/catch.hpp>
 #include <map>
 
-#include "mdp/sysid/sampling_trace.hpp"
 #include "mdp/problems/pendulum_model.hpp"
+#include "mdp/sysid/sampling_trace.hpp"
 
 using namespace mdp;
 

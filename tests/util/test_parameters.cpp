@@ -4,8 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include "mdp/model/error.hpp"
-#include "mdp/util/parameters.hpp"
 #include "mdp/problems/registry.hpp"
+#include "mdp/util/parameters.hpp"
 
 TEST_CASE("a parameter set reads declared values and defaults", "[util][parameters]") {
   const std::vector<mdp::ParameterSpec> specs{

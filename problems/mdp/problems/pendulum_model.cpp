@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "mdp/model/error.hpp"
-#include "mdp/sysid/cell_sampling.hpp"
 #include "mdp/problems/registry.hpp"
+#include "mdp/sysid/cell_sampling.hpp"
 
 namespace mdp::problems {
 

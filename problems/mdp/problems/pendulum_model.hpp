@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "mdp/model/policy.hpp"
+#include "mdp/problems/pendulum_task.hpp"
 #include "mdp/sysid/cell_sampling.hpp"
 #include "mdp/sysid/model_learner.hpp"
-#include "mdp/problems/pendulum_task.hpp"
 
 namespace mdp::problems {
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "mdp/sysid/least_squares.hpp"
 #include "mdp/problems/pendulum.hpp"
+#include "mdp/sysid/least_squares.hpp"
 
 namespace mdp::problems {
 

@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "mdp/model/types.hpp"
-#include "mdp/sysid/model_learner.hpp"
 #include "mdp/problems/pendulum.hpp"
+#include "mdp/sysid/model_learner.hpp"
 
 namespace mdp::problems {
 

@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "mdp/experiment/metrics.hpp"
-#include "mdp/lab/svg_plot.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/svg_plot.hpp"
 
 namespace mdp::classic {
 
