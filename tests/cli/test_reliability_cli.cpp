@@ -54,7 +54,10 @@ TEST_CASE("Ctrl-C during a long solve prints the partial result and exits 130",
 
 TEST_CASE("Ctrl-C during learn prints the partial result and exits 130", "[cli][interrupt]") {
   RunOptions o;
-  o.interrupt_after_ms = 800;
+  // Long enough for both runs to finish episodes in the sanitizer build on a loaded machine
+  // (at 800 ms its runs had sometimes not yet ended a common episode); the run is 10^8
+  // episodes, so it is still interrupted.
+  o.interrupt_after_ms = 2500;
   auto r = run_mdplab({"learn", "--problem", "cliff-walk", "--algo", "q-learning", "--episodes",
                        "100000000", "--runs", "2", "--format", "json"},
                       o);
