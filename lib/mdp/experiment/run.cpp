@@ -106,8 +106,12 @@ ExperimentResult run_experiment(const Environment& prototype, const LearnerConfi
     };
     fire_checkpoints();
     if (!step_mode) {
-      rec.episode_return.reserve(static_cast<std::size_t>(o.episodes));
-      rec.episode_length.reserve(static_cast<std::size_t>(o.episodes));
+      // Reserve for the episodes asked for, but not beyond 2^20 of them up front: a budget of
+      // 10^8 episodes would otherwise commit 1.6 GB per run before the first step (and, under
+      // AddressSanitizer, spend most of a second poisoning it); past that the vectors grow.
+      const auto expected = static_cast<std::size_t>(std::min<std::int64_t>(o.episodes, 1 << 20));
+      rec.episode_return.reserve(expected);
+      rec.episode_length.reserve(expected);
     }
     for (;;) {
       if (step_mode ? learner->steps() >= o.steps : learner->episodes() >= o.episodes) {
