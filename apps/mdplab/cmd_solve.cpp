@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include "cli.hpp"
 #include "commands.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 struct SolveArgs {
   ModelOptions model;
-  std::string method = "vi";
+  std::string method = "auto";
   double epsilon = 1e-6;
   std::int64_t max_iterations = 1'000'000;
   int mpi_sweeps = 10;
@@ -105,14 +106,24 @@ void run_solve(const SolveArgs& a) {
   }
   mdp::SolveOptions so = solve_options(a);
   Progress progress("solving");
-  so.observer = progress_observer(progress, a.method);
-  mdp::Solution sol = mdp::solve(lm.mdp, mdp::parse_solve_method(a.method), so);
+  std::optional<mdp::MethodChoice> choice;
+  if (a.method == "auto") choice = mdp::choose_method(lm.mdp, so);
+  const mdp::SolveMethod method = choice ? choice->method : mdp::parse_solve_method(a.method);
+  so.observer = progress_observer(progress, mdp::to_string(method));
+  mdp::Solution sol = mdp::solve(lm.mdp, method, so);
   progress.clear();
   const double tol = mdp::optimal_action_tolerance(sol.value, sol.error_bound);
-  if (a.format == Format::json)
-    std::cout << solution_json(lm, sol, a.trace, tol).dump(2) << '\n';
-  else
+  if (a.format == Format::json) {
+    auto j = solution_json(lm, sol, a.trace, tol);
+    if (choice)
+      j["method_choice"] = {
+          {"requested", "auto"}, {"method", mdp::to_string(method)}, {"reason", choice->reason}};
+    std::cout << j.dump(2) << '\n';
+  } else {
+    if (choice)
+      std::cout << fmt::format("auto    picked {}: {}\n", mdp::to_string(method), choice->reason);
     std::cout << solution_text(lm, sol, a.trace, tol);
+  }
   if (a.render && a.format == Format::text)
     render_solution(std::cout, lm, sol, detect_render_style());
   if (sol.partial) exit_code() = kExitInterrupted;
@@ -133,10 +144,13 @@ void add_solve_command(CLI::App& app) {
     methods += " " + mdp::to_string(m) + " (" + mdp::describe_method(m) + "),";
     choices.push_back(mdp::to_string(m));
   }
-  methods += " or all (run every method and compare them with pi)";
+  methods +=
+      " auto (the default: picks vi, pi or mpi from the model's size, discount and rewards, and "
+      "says why), or all (run every method and compare them with pi)";
+  choices.push_back("auto");
   choices.push_back("all");
   auto* method = cmd->add_option("--method", args->method, methods)
-                     ->default_str("vi")
+                     ->default_str("auto")
                      ->check(CLI::IsMember(choices));
   cmd->add_option("--epsilon,-e", args->epsilon,
                   "Guaranteed bound on max |V - V*| of the returned values")

@@ -13,13 +13,28 @@ TEST_CASE("mdplab solve --problem prints JSON with the documented fields", "[cli
                           "discount", "sense", "error_bound"})
     CHECK(j.contains(key));
   CHECK(j["states"] == nlohmann::json({"high", "low"}));
-  CHECK(j["method"] == "vi");
+  // The default --method auto: two states are small enough for policy iteration, and the
+  // output says so.
+  CHECK(j["method"] == "pi");
+  CHECK(j["method_choice"]["requested"] == "auto");
+  CHECK(j["method_choice"]["method"] == "pi");
+  CHECK(j["method_choice"]["reason"].get<std::string>().find("2 states") != std::string::npos);
   CHECK(j["sense"] == "reward");
   CHECK(j["error_bound"].get<double>() <= 1e-6);
   // Default parameters: search in high, recharge in low; V(high) = 2 / (1 - 0.81 - 0.081).
   CHECK(j["policy"] == nlohmann::json({"search", "recharge"}));
   CHECK(j["value"][0].get<double>() == Approx(2.0 / 0.109).margin(1e-6));
   CHECK(j["value"][1].get<double>() == Approx(0.9 * 2.0 / 0.109).margin(1e-6));
+}
+
+TEST_CASE("mdplab solve without --method says which method auto picked and why", "[cli][solve]") {
+  auto r = run_mdplab({"solve", "--problem", "random:states=20000,gamma=0.99"});
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.find("auto    picked mpi: 20000 states, discount 0.99") != std::string::npos);
+  CHECK(r.out.find("method  mpi:") != std::string::npos);
+  auto small = run_mdplab({"solve", "--problem", "random:states=50,gamma=0.1"});
+  REQUIRE(small.exit_code == 0);
+  CHECK(small.out.find("auto    picked vi:") != std::string::npos);
 }
 
 TEST_CASE("mdplab reports usage errors on one line with exit code 2", "[cli]") {

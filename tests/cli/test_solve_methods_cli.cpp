@@ -75,7 +75,8 @@ TEST_CASE("mdplab solve --q prints Q values that satisfy the Bellman equation", 
 }
 
 TEST_CASE("mdplab solve --trace records every iteration in text and JSON", "[cli][solve]") {
-  auto r = run_mdplab({"solve", "-p", "recycling-robot", "--trace", "--format", "json"});
+  auto r = run_mdplab(
+      {"solve", "-p", "recycling-robot", "--method", "vi", "--trace", "--format", "json"});
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
   REQUIRE(j["trace"].size() == j["iterations"].get<std::size_t>());

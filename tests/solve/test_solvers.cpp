@@ -234,6 +234,65 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("the LP started from any policy's basis reaches the optimum; from an optimal one at once",
+          "[solve][lp]") {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    mdptest::RandomMdpSpec spec;
+    spec.states = 60;
+    spec.discount = 0.95;
+    spec.seed = seed;
+    spec.terminals = seed == 2 ? 5 : 0;
+    const Mdp m = mdptest::random_mdp(spec);
+    SolveOptions o;
+    o.epsilon = 1e-10;
+    const Solution ref = solve(m, SolveMethod::policy_iteration, o);
+    // Three starts: the first row of every state (an arbitrary policy), the last row, and the
+    // optimal policy itself. Each basis is dual feasible, so the dual simplex must end at the
+    // same optimum; from the optimal basis it is also primal feasible: no pivot is needed.
+    Policy first(static_cast<std::size_t>(m.num_states()), kNoRow), last = first;
+    const Policy* starts[] = {&first, &last, &ref.policy};
+    for (StateIndex x = 0; x < m.num_states(); ++x)
+      if (!m.is_terminal(x)) first[x] = m.row_begin(x), last[x] = m.row_end(x) - 1;
+    INFO("seed " << seed);
+    for (const Policy* start : starts) {
+      const LpResult lp = solve_lp(m, start);
+      CHECK(lp.report.warm_start);
+      CHECK(max_diff(lp.value, ref.value) <= 1e-8);
+      CHECK(lp.report.relative_duality_gap <= 1e-9);
+      if (start == &ref.policy) CHECK(lp.report.simplex_iterations == 0);
+    }
+    const LpResult cold = solve_lp(m);
+    CHECK_FALSE(cold.report.warm_start);
+    CHECK(max_diff(cold.value, ref.value) <= 1e-8);
+    // What `solve` runs: started from a value-iteration estimate's greedy policy.
+    const Solution s = solve(m, SolveMethod::linear_programming, o);
+    REQUIRE(s.lp.has_value());
+    CHECK(s.lp->warm_start);
+    CHECK(s.lp->warm_start_sweeps >= 1);
+    CHECK(s.lp->simplex_iterations <= cold.report.simplex_iterations);
+  }
+}
+
+TEST_CASE("choose_method picks from the model's size and discount, and says why",
+          "[solve][methods]") {
+  mdptest::RandomMdpSpec spec;
+  spec.states = 50;
+  spec.discount = 0.95;
+  const Mdp small = mdptest::random_mdp(spec);
+  const MethodChoice c = choose_method(small);
+  CHECK(c.method == SolveMethod::policy_iteration);
+  CHECK_THAT(c.reason, Catch::Contains("50 states"));
+  // γ = 0.1, rewards in [−1, 1]: γ/(1−γ)·γⁿ·span(r) < 1e-6 after about 7 sweeps — fewer than
+  // one MPI step's 11, so value iteration.
+  spec.discount = 0.1;
+  CHECK(choose_method(mdptest::random_mdp(spec)).method == SolveMethod::value_iteration);
+  spec.states = 20'000;
+  spec.discount = 0.99;
+  const MethodChoice big = choose_method(mdptest::random_mdp(spec));
+  CHECK(big.method == SolveMethod::modified_policy_iteration);
+  CHECK_THAT(big.reason, Catch::Contains("20000 states"));
+}
+
 TEST_CASE("every method stops at the iteration cap with a clear error", "[solve][methods]") {
   problems::RecyclingRobotParams p;
   p.gamma = 0.999;

@@ -9,11 +9,12 @@
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/policy_iteration.hpp"
+#include "mdp/solve/value_iteration.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
 
-LpResult solve_lp(const Mdp& m) {
+LpResult solve_lp(const Mdp& m, const Policy* start_policy) {
   const StateIndex S = m.num_states();
   const double gamma = m.discount();
   // Columns: the non-terminal states.
@@ -92,6 +93,21 @@ LpResult solve_lp(const Mdp& m) {
   lp.setOptimizationDirection(1.0);
   lp.setPrimalTolerance(1e-10);
   lp.setDualTolerance(1e-10);
+  if (start_policy) {
+    // The basis of a policy π: every v_s basic, the slack of π's row in each state at its
+    // bound (the row tight), every other slack basic. Its basic solution is v_π, and its row
+    // duals are π's discounted occupancy under α — non-negative, so the basis is dual
+    // feasible and the dual simplex starts from it; each dual pivot brings one improving row
+    // into the tight set (a single-switch policy-iteration step). From a near-optimal policy
+    // only a few pivots remain, against one pivot per state from the all-slack basis.
+    lp.createStatus();
+    for (int j = 0; j < ncols; ++j) lp.setColumnStatus(j, ClpSimplex::basic);
+    for (int k = 0; k < nrows; ++k) lp.setRowStatus(k, ClpSimplex::basic);
+    for (StateIndex s = 0; s < S; ++s)
+      if (column[s] >= 0 && (*start_policy)[s] != kNoRow)
+        lp.setRowStatus(static_cast<int>((*start_policy)[s]), ClpSimplex::atLowerBound);
+    res.report.warm_start = true;
+  }
   lp.dual();
   if (!lp.isProvenOptimal()) {
     // A second attempt with the primal algorithm from where dual stopped.
@@ -151,7 +167,44 @@ Solution linear_programming(const Mdp& m, const SolveOptions& options) {
         "the LP solver needs a discount below 1 here; this model has discount 1 (use "
         "mdp::solve, which handles it)");
   Stopwatch clock;
-  LpResult lp = solve_lp(m);
+  // The simplex's starting basis: the policy greedy with respect to a cheap value estimate
+  // (value iteration to a loose tolerance, a few dozen sweeps — each costs one pass over the
+  // nonzeros, where a simplex pivot on this LP costs a sparse LU update). See docs/solvers.md.
+  Policy start;
+  std::int64_t warm_sweeps = 0;
+  {
+    std::vector<double> v(static_cast<std::size_t>(m.num_states()), 0.0), next(v.size(), 0.0);
+    Policy greedy(static_cast<std::size_t>(m.num_states()), kNoRow);
+    double span_r = 0.0;
+    {
+      const auto r = m.expected_rewards();
+      if (!r.empty()) {
+        const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
+        span_r = *hi - *lo;
+      }
+    }
+    const double gamma = m.discount();
+    // Stop when the span of the change certifies the greedy policy to within 1e-3 of the
+    // reward span's scale, or after a budget of sweeps: any policy is a valid start, a
+    // better one only saves pivots.
+    const double target = 1e-3 * std::max(span_r, 1e-300) / (1.0 - gamma);
+    const int budget = 200;
+    for (int k = 0; k < budget; ++k) {
+      bellman_sweep(m, v, next, greedy);
+      ++warm_sweeps;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (std::size_t s = 0; s < v.size(); ++s) {
+        const double d = next[s] - v[s];
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      v.swap(next);
+      if ((hi - lo) * gamma / (1.0 - gamma) <= target) break;
+    }
+    start = std::move(greedy);
+  }
+  LpResult lp = solve_lp(m, &start);
+  lp.report.warm_start_sweeps = warm_sweeps;
   SolveOptions polish = options;
   polish.observer = nullptr;  // the LP itself reports no iterations; keep the observer quiet
   Solution sol = policy_iteration(m, polish, &lp.policy);

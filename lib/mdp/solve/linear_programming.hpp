@@ -29,12 +29,20 @@ struct LpResult {
 /// the dual constraints, and Clp's iteration count. Works for γ = 1 when the model is a
 /// proper stochastic shortest-path problem (as `solve` prepares it). Throws `SolverError` when
 /// Clp does not prove optimality.
-LpResult solve_lp(const Mdp& m);
+///
+/// With `start_policy` (a row per non-terminal state), the simplex starts from that policy's
+/// basis (all v_s basic, the policy's rows tight): it is dual feasible, so the dual simplex
+/// needs only the pivots that separate the policy from an optimal one — a handful from a
+/// near-optimal start, against about one per state from Clp's all-slack basis. Without it,
+/// Clp starts from the all-slack basis.
+LpResult solve_lp(const Mdp& m, const Policy* start_policy = nullptr);
 
-/// `solve_lp`, then certification: the LP's policy is evaluated exactly and improved by policy
-/// iteration until stable (normally zero changes: one evaluation), so the returned values and
-/// bounds are those of `policy_iteration`; `lp->lp_value_deviation` records how far Clp's own
-/// v was from them. `iterations` = Clp's iterations + the certification steps
+/// `solve_lp` started from the basis of the policy greedy with respect to a cheap value
+/// estimate (value iteration to a loose tolerance, at most 200 sweeps), then certification: the
+/// LP's policy is evaluated exactly and improved by policy iteration until stable (normally zero
+/// changes: one evaluation), so the returned values and bounds are those of `policy_iteration`;
+/// `lp->lp_value_deviation` records how far Clp's own v was from them. `iterations` = Clp's
+/// iterations + the certification steps
 /// (`polish_steps`). Requires γ < 1 (`solve` handles discount 1).
 Solution linear_programming(const Mdp& m, const SolveOptions& options = {});
 

@@ -83,6 +83,10 @@ struct LpReport {
   /// max_s |v_LP(s) − value(s)|: how far Clp's own solution was from the certified values.
   double lp_value_deviation = 0.0;
   std::int64_t simplex_iterations = 0;  ///< Clp's iteration count
+  /// Whether the simplex started from a policy's basis (see `solve_lp`).
+  bool warm_start = false;
+  /// Value-iteration sweeps spent on the estimate whose greedy policy gave the starting basis.
+  std::int64_t warm_start_sweeps = 0;
 };
 
 /// What the discount-1 (total reward, stochastic shortest path) analysis found (see ssp.hpp).

@@ -1,5 +1,10 @@
 #include "mdp/solve/solver.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include "mdp/model/error.hpp"
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/linear_programming.hpp"
@@ -55,6 +60,53 @@ std::string describe_method(SolveMethod method) {
       return "linear programming (COIN-OR Clp), certified by exact evaluation";
   }
   return "?";
+}
+
+MethodChoice choose_method(const Mdp& m, const SolveOptions& options) {
+  const StateIndex S = m.num_states();
+  const double gamma = m.discount();
+  double lo = 0.0, hi = 0.0;
+  const auto r = m.expected_rewards();
+  if (!r.empty()) {
+    const auto [a, b] = std::minmax_element(r.begin(), r.end());
+    lo = *a;
+    hi = *b;
+  }
+  const double span = hi - lo;
+  // A priori sweeps of value iteration: the span of v_{n+1} − v_n is at most γⁿ·span(r), and
+  // the stopping rule needs γ/(1−γ)·span ≤ ε (the bound's width 2·γ/(1−γ)·span/2).
+  double vi_sweeps = std::numeric_limits<double>::infinity();
+  if (gamma < 1.0) {
+    if (span <= 0.0) {
+      vi_sweeps = 1.0;
+    } else {
+      const double need = options.epsilon * (1.0 - gamma) / (gamma * span);
+      vi_sweeps = need >= 1.0 ? 1.0 : std::ceil(std::log(need) / std::log(gamma)) + 1.0;
+    }
+  }
+  MethodChoice c;
+  const std::string size = std::to_string(S) + " states, discount " + [&] {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", gamma);
+    return std::string(buf);
+  }();
+  if (vi_sweeps <= options.mpi_sweeps + 1) {
+    c.method = SolveMethod::value_iteration;
+    c.reason = size + ": value iteration needs at most " +
+               std::to_string(static_cast<long long>(vi_sweeps)) +
+               " sweeps for this epsilon, no more than one modified-policy-iteration step";
+  } else if (S <= 10'000) {
+    c.method = SolveMethod::policy_iteration;
+    c.reason = size +
+               ": small enough for exact policy evaluation, so policy iteration's few "
+               "improvement steps are the cheapest certified answer";
+  } else {
+    c.method = SolveMethod::modified_policy_iteration;
+    c.reason = size +
+               ": too large for cheap exact evaluations; modified policy iteration needs "
+               "no factorisation and the fewest sweeps";
+  }
+  return c;
 }
 
 Solution solve(const Mdp& m, SolveMethod method, const SolveOptions& options) {

@@ -129,6 +129,8 @@ nlohmann::json solution_json(const LoadedModel& lm, const mdp::Solution& sol, bo
                {"flow_residual", lp.flow_residual},
                {"lp_value_deviation", lp.lp_value_deviation},
                {"simplex_iterations", lp.simplex_iterations},
+               {"warm_start", lp.warm_start},
+               {"warm_start_sweeps", lp.warm_start_sweeps},
                {"weights", lp.weights},
                {"occupancy", occ}};
   }
@@ -179,6 +181,11 @@ std::string solution_text(const LoadedModel& lm, const mdp::Solution& sol, bool 
         num(m.to_user_value(lp.primal_objective), 10), num(m.to_user_value(lp.dual_objective), 10),
         num(lp.relative_duality_gap, 2), num(lp.flow_residual, 2), lp.simplex_iterations,
         num(lp.lp_value_deviation, 2));
+    if (lp.warm_start)
+      out << fmt::format(
+          "        the simplex started from the basis of the policy greedy after {} value-"
+          "iteration sweep{}\n",
+          lp.warm_start_sweeps, lp.warm_start_sweeps == 1 ? "" : "s");
   }
   out << '\n';
   if (with_trace) out << trace_text(sol.trace) << '\n';
