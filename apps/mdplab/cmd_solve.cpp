@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -29,6 +30,7 @@ struct SolveArgs {
   std::int64_t max_iterations = 1'000'000;
   int mpi_sweeps = 10;
   std::string evaluation = "automatic";
+  double time_limit = 0.0;
   int horizon = -1;
   bool trace = false;
   bool q = false;
@@ -47,10 +49,17 @@ mdp::SolveOptions solve_options(const SolveArgs& a) {
   return so;
 }
 
-mdp::IterationObserver progress_observer(Progress& progress, const std::string& method) {
-  return [&progress, method](const mdp::IterationRecord& r) {
+mdp::IterationObserver progress_observer(Progress& progress, const std::string& method,
+                                         double time_limit = 0.0, bool* timed_out = nullptr) {
+  const auto t0 = std::chrono::steady_clock::now();
+  return [&progress, method, time_limit, timed_out, t0](const mdp::IterationRecord& r) {
     progress.update(fmt::format("{}: iteration {}  span {:.3g}  bound {:.3g}", method, r.iteration,
                                 r.span, r.bound));
+    if (time_limit > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_limit) {
+      if (timed_out) *timed_out = true;
+      return false;
+    }
     return !interrupted();
   };
 }
@@ -109,12 +118,14 @@ void run_solve(const SolveArgs& a) {
   std::optional<mdp::MethodChoice> choice;
   if (a.method == "auto") choice = mdp::choose_method(lm.mdp, so);
   const mdp::SolveMethod method = choice ? choice->method : mdp::parse_solve_method(a.method);
-  so.observer = progress_observer(progress, mdp::to_string(method));
+  bool timed_out = false;
+  so.observer = progress_observer(progress, mdp::to_string(method), a.time_limit, &timed_out);
   mdp::Solution sol = mdp::solve(lm.mdp, method, so);
   progress.clear();
   const double tol = mdp::optimal_action_tolerance(sol.value, sol.error_bound);
   if (a.format == Format::json) {
     auto j = solution_json(lm, sol, a.trace, tol);
+    if (sol.partial) j["stopped_by"] = timed_out ? "time_limit" : "interrupt";
     if (choice)
       j["method_choice"] = {
           {"requested", "auto"}, {"method", mdp::to_string(method)}, {"reason", choice->reason}};
@@ -126,7 +137,15 @@ void run_solve(const SolveArgs& a) {
   }
   if (a.render && a.format == Format::text)
     render_solution(std::cout, lm, sol, detect_render_style());
-  if (sol.partial) exit_code() = kExitInterrupted;
+  if (sol.partial && timed_out) {
+    std::cerr << fmt::format(
+        "mdplab: error: {} stopped at the time limit of {} s after {} iterations, with every "
+        "value within {:.3g} of the optimum (not yet epsilon = {}); the partial result is above\n",
+        mdp::to_string(method), a.time_limit, sol.iterations, sol.error_bound, a.epsilon);
+    exit_code() = kExitBadInput;
+  } else if (sol.partial) {
+    exit_code() = kExitInterrupted;
+  }
 }
 
 }  // namespace
@@ -160,6 +179,11 @@ void add_solve_command(CLI::App& app) {
                   "Stop with an error (reporting the bound reached) after this many iterations")
       ->default_val(1'000'000)
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit", args->time_limit,
+                  "Stop after this many seconds (checked after each iteration) and print the "
+                  "partial result with the bound reached so far; exit code 2. 0: no limit")
+      ->default_val(0.0)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--mpi-sweeps", args->mpi_sweeps,
                   "Modified policy iteration: partial-evaluation sweeps per improvement")
       ->default_val(10)

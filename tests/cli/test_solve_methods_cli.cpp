@@ -143,3 +143,22 @@ TEST_CASE("mdplab solve --method rejects unknown methods", "[cli][solve]") {
   CHECK(r.exit_code == 2);
   CHECK(r.err.rfind("mdplab: error:", 0) == 0);
 }
+
+TEST_CASE("mdplab solve --time-limit stops after the iteration that passes it, with its bound",
+          "[cli][solve]") {
+  // A limit of 1 µs has passed by the end of the first improvement step; this model's policy
+  // iteration needs several, so the run stops early and says so.
+  auto r = run_mdplab({"solve", "-p", "random:states=2000,gamma=0.99", "--method", "pi",
+                       "--time-limit", "0.000001", "--format", "json"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.rfind("mdplab: error: pi stopped at the time limit of 1e-06 s after 1 iterations",
+                    0) == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  const json j = json::parse(r.out);
+  CHECK(j["partial"] == true);
+  CHECK(j["stopped_by"] == "time_limit");
+  CHECK(j["iterations"] == 1);
+  CHECK(j["error_bound"].is_number());
+  auto ok = run_mdplab({"solve", "-p", "recycling-robot", "--time-limit", "60"});
+  CHECK(ok.exit_code == 0);
+}

@@ -164,7 +164,7 @@ std::string solution_text(const LoadedModel& lm, const mdp::Solution& sol, bool 
     how += "every value is within " + num(sol.error_bound, 3) + " of the optimum";
   else
     how += "no bound is certified yet";
-  out << how << (sol.partial ? " (PARTIAL: interrupted)" : "") << '\n';
+  out << how << (sol.partial ? " (PARTIAL: stopped before the bound reached epsilon)" : "") << '\n';
   if (sol.total_reward) {
     const auto& t = *sol.total_reward;
     out << fmt::format(
