@@ -29,7 +29,7 @@ enum ExitCode : int {
 };
 
 /// Output formats.
-enum class Format { text, json, csv };
+enum class Format { text, json, csv, html };
 
 /// Adds `--format` with the given choices (text and json always; csv when `with_csv`).
 void add_format_option(CLI::App* cmd, Format& format, bool with_csv = false);

@@ -5,8 +5,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
+
+#include "mdp/lab/walkthrough_page.hpp"
+#include "mdp/model/error.hpp"
 
 #include "walkthrough.hpp"
 
@@ -18,7 +23,15 @@ void add_narration_options(CLI::App* cmd, NarrationOptions& o) {
                   "shown")
       ->default_val(0)
       ->check(CLI::NonNegativeNumber);
-  add_format_option(cmd, o.format);
+  cmd->add_option("--format", o.format,
+                  "Output: text, json, or html (a page to step through in a browser; it holds "
+                  "every step, whatever --steps says)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, Format>{
+              {"text", Format::text}, {"json", Format::json}, {"html", Format::html}},
+          CLI::ignore_case))
+      ->default_str("text");
+  cmd->add_option("--output,-o", o.output, "Write the document to FILE instead of stdout");
   cmd->add_flag("--no-pager", o.no_pager,
                 "On a terminal, print everything at once (no $PAGER, no pauses)");
 }
@@ -71,6 +84,22 @@ void page_with_pauses(const std::vector<NarrationChunk>& chunks) {
 }  // namespace
 
 void emit(const Narration& n, const NarrationOptions& o) {
+  if (!o.output.empty()) {
+    std::ofstream out(o.output, std::ios::binary);
+    if (!out) throw mdp::InvalidArgument("--output: cannot write '" + o.output + "'");
+    if (o.format == Format::html)
+      out << walkthrough_page(n);
+    else if (o.format == Format::json)
+      out << narration_json(n, o.steps).dump(2) << '\n';
+    else
+      out << narration_text(n, o.steps);
+    if (!out.flush()) throw mdp::InvalidArgument("--output: failed writing '" + o.output + "'");
+    return;
+  }
+  if (o.format == Format::html) {
+    std::cout << walkthrough_page(n) << std::flush;
+    return;
+  }
   if (o.format == Format::json) {
     std::cout << narration_json(n, o.steps).dump(2) << '\n';
     return;

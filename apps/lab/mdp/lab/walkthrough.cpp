@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "mdp/lab/format.hpp"
+
 namespace mdp::lab {
 
 namespace {
@@ -39,6 +41,12 @@ std::string narration_text(const Narration& n, std::int64_t limit) {
   std::string out;
   for (const NarrationChunk& c : narration_chunks(n, limit)) out += c.text;
   return out;
+}
+
+std::vector<std::string> computation_lines(const std::string& text) {
+  std::vector<std::string> lines = split_lines(text);
+  while (!lines.empty() && lines.back().empty()) lines.pop_back();
+  return lines;
 }
 
 nlohmann::json narration_json(const Narration& n, std::int64_t limit) {

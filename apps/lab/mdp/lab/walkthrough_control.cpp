@@ -7,8 +7,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
@@ -64,9 +66,73 @@ std::string other_target_note(bool sarsa, const mdp::ControlStep& s) {
 }
 
 // `cliff_reward` marks the steps off the cliff (1 for tasks without one).
+// Sarsa's box (Sutton & Barto §6.4).
+const std::vector<std::string> kSarsaCode{
+    "Parameters: step size α ∈ (0, 1], small ε > 0",
+    "Q(s, a) ← 0 for every state s and action a (0 at the terminal state)",
+    "loop for each episode:",
+    "  initialise S; choose A from S ε-greedily from Q",
+    "  loop for each step of the episode:",
+    "    take action A, observe R, S'",
+    "    choose A' from S' ε-greedily from Q",
+    "    Q(S,A) ← Q(S,A) + α·[R + γ·Q(S',A') − Q(S,A)]",
+    "    S ← S';  A ← A'",
+    "  until S is terminal",
+};
+
+// Q-learning's box (Sutton & Barto §6.5).
+const std::vector<std::string> kQLearningCode{
+    "Parameters: step size α ∈ (0, 1], small ε > 0",
+    "Q(s, a) ← 0 for every state s and action a (0 at the terminal state)",
+    "loop for each episode:",
+    "  initialise S",
+    "  loop for each step of the episode:",
+    "    choose A from S ε-greedily from Q; take action A, observe R, S'",
+    "    Q(S,A) ← Q(S,A) + α·[R + γ·max_a Q(S',a) − Q(S,A)]",
+    "    S ← S'",
+    "  until S is terminal",
+};
+
+// The page's columns of the control walkthrough: V = max Q, then Q for each action name.
+std::vector<std::string> q_columns(const mdp::Mdp& m) {
+  std::vector<std::string> names;
+  for (mdp::RowIndex k = 0; k < m.num_rows(); ++k)
+    if (std::find(names.begin(), names.end(), m.row_action_name(k)) == names.end())
+      names.push_back(m.row_action_name(k));
+  std::vector<std::string> out{"V = max Q"};
+  for (const auto& a : names) out.push_back("Q(·," + a + ")");
+  return out;
+}
+
+// The page's view of Q (one slot per row): V = max Q and Q per action column, and the greedy
+// action names (first maximiser, as the learner breaks ties).
+void q_view(const mdp::Mdp& m, const std::vector<std::string>& columns,
+            const std::vector<double>& q, StepView& v) {
+  const auto S = static_cast<std::size_t>(m.num_states());
+  v.values.assign(columns.size(), std::vector<double>(S, std::nan("")));
+  v.arrows.assign(S, "");
+  for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    if (m.is_terminal(s) || m.row_begin(s) == m.row_end(s)) {
+      v.values[0][i] = 0.0;
+      continue;
+    }
+    mdp::RowIndex best = m.row_begin(s);
+    for (mdp::RowIndex k = m.row_begin(s); k < m.row_end(s); ++k) {
+      const double x = q[static_cast<std::size_t>(k)];
+      if (x > q[static_cast<std::size_t>(best)]) best = k;
+      const auto c = std::find(columns.begin(), columns.end(), "Q(·," + m.row_action_name(k) + ")");
+      v.values[static_cast<std::size_t>(c - columns.begin())][i] = x;
+    }
+    v.values[0][i] = q[static_cast<std::size_t>(best)];
+    v.arrows[i] = m.row_action_name(best);
+  }
+}
+
 NarrationSection narrate_episode(const mdp::Mdp& m, const std::string& algo,
                                  const std::string& title, const mdp::ControlEpisodeTrace& t,
-                                 std::int64_t episode, double cliff_reward) {
+                                 std::int64_t episode, double cliff_reward, std::vector<double> q) {
+  const std::vector<std::string> columns = q_columns(m);
   const bool sarsa = algo == "sarsa";
   const double gamma = m.discount();
   NarrationSection sec;
@@ -137,8 +203,21 @@ NarrationSection narrate_episode(const mdp::Mdp& m, const std::string& algo,
       j["next_action"] = s.next_action >= 0 ? nlohmann::json(action_name(m, s.next, s.next_action))
                                             : nlohmann::json();
     }
-    sec.steps.push_back({text, j});
+    // The page's view: Q after this update, the transition S → S' and the update line.
+    const auto slot = static_cast<std::size_t>(m.row_begin(s.state) + s.action);
+    if (slot >= q.size() || q[slot] != u.old_value)
+      throw std::logic_error("sarsa-vs-q: the traced Q differs from the learner's before a step");
+    q[slot] = u.new_value;
+    StepView view;
+    view.title = fmt::format("t = {}: {} --{}--> {}, R = {}", s.t, S, A, Sn, signed_num(s.reward));
+    q_view(m, columns, q, view);
+    view.highlight = {s.state};
+    view.transition = std::make_pair(s.state, s.next);
+    view.computation = computation_lines(text);
+    view.line = sarsa ? 7 : 6;
+    sec.steps.push_back({text, j, std::move(view)});
   }
+  sec.pseudocode = sarsa ? kSarsaCode : kQLearningCode;
   int explored = 0;
   for (const auto& s : t.steps) explored += !s.greedy;
   sec.footer = fmt::format(
@@ -278,6 +357,7 @@ Narration narrate_sarsa_vs_q(const SarsaVsQWalkthroughOptions& a) {
       "episodes. Each step shows both targets; the one the learner uses is marked.\n\n",
       lm.source, wnum(a.alpha), wnum(a.epsilon), wnum(m.discount()), a.seed, narrate, a.runs,
       a.episodes);
+  n.page = {m.state_names(), q_columns(m), lm.grid};
   n.setup = {{"problem", lm.source},   {"alpha", a.alpha}, {"epsilon", a.epsilon},
              {"gamma", m.discount()},  {"seed", a.seed},   {"narrated_episode", narrate},
              {"episodes", a.episodes}, {"runs", a.runs}};
@@ -301,8 +381,10 @@ Narration narrate_sarsa_vs_q(const SarsaVsQWalkthroughOptions& a) {
     auto learner = mdp::make_learner(c, *env);
     mdp::Rng rng(a.seed, 0);
     while (learner->episodes() + 1 < narrate) mdp::run_episode(*learner, *env, rng);
+    const std::vector<double> q_before = learner->action_values();
     const mdp::ControlEpisodeTrace trace = mdp::trace_control_episode(*learner, *env, rng);
-    n.sections.push_back(narrate_episode(m, algo, title, trace, narrate, cliff ? worst : 1.0));
+    n.sections.push_back(
+        narrate_episode(m, algo, title, trace, narrate, cliff ? worst : 1.0, q_before));
     while (learner->episodes() < a.episodes) mdp::run_episode(*learner, *env, rng);
 
     mdp::ExperimentOptions o;

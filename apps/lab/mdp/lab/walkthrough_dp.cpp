@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "mdp/lab/format.hpp"
@@ -147,6 +148,43 @@ std::string sense_note(const mdp::Mdp& m) {
              : "";
 }
 
+// The page's layout of a DP walkthrough: the model's states, two columns, its grid if any.
+PageLayout dp_layout(const LoadedModel& lm, std::vector<std::string> columns) {
+  return {lm.mdp.state_names(), std::move(columns), lm.grid};
+}
+
+// The action names of `policy` per state ("" for a terminal state), for the page's arrows.
+std::vector<std::string> policy_names(const mdp::Mdp& m, const mdp::Policy& p) {
+  std::vector<std::string> out;
+  for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
+    const mdp::RowIndex k = p[static_cast<std::size_t>(s)];
+    out.push_back(k == mdp::kNoRow ? std::string() : m.row_action_name(k));
+  }
+  return out;
+}
+
+// Value iteration's box (Sutton & Barto §4.4, Puterman §6.3), with the span stopping rule.
+const std::vector<std::string> kValueIterationCode{
+    "Input: ε > 0; V(s) ← 0 for every state s",
+    "repeat (one sweep):",
+    "  for each state s:",
+    "    V_new(s) ← max_a Σ_s' p(s'|s,a)·[r(s,a,s') + γ·V(s')]",
+    "  Δ ← V_new − V;  V ← V_new",
+    "until sp(Δ) = max Δ − min Δ < ε(1−γ)/γ",
+    "output V with the bounds V + γ/(1−γ)·[min Δ, max Δ], and the greedy policy",
+};
+
+// Policy iteration's box (Sutton & Barto §4.3, Puterman §6.4).
+const std::vector<std::string> kPolicyIterationCode{
+    "π ← the policy greedy for V = 0",
+    "repeat:",
+    "  evaluation: solve v_π = r_π + γ·P_π·v_π, i.e. (I − γP_π)·v = r_π",
+    "  improvement: for each state s:",
+    "    π'(s) ← argmax_a Σ_s' p(s'|s,a)·[r(s,a,s') + γ·v_π(s')]",
+    "  if π'(s) = π(s) in every state: stop, π is optimal",
+    "  π ← π'",
+};
+
 nlohmann::json model_setup(const LoadedModel& lm) {
   const mdp::Mdp& m = lm.mdp;
   nlohmann::json states = nlohmann::json::array();
@@ -210,6 +248,22 @@ Narration narrate_value_iteration(const ValueIterationWalkthroughOptions& a) {
                     wnum(t.threshold, 3), sw.stops ? "stop" : "sweep again");
     nlohmann::json backups = nlohmann::json::array();
     for (const auto& b : sw.backups) backups.push_back(backup_json(m, b));
+    StepView view;
+    view.title = fmt::format("Sweep {}: V_{} from V_{}", k, k, k - 1);
+    std::vector<double> delta(sw.after.size());
+    for (std::size_t i = 0; i < delta.size(); ++i) delta[i] = sw.after[i] - sw.before[i];
+    view.values = {sw.after, delta};
+    for (const auto& b : sw.backups)
+      view.arrows.push_back(b.best_row == mdp::kNoRow ? std::string()
+                                                      : m.row_action_name(b.best_row));
+    // Every state is backed up in a sweep: the one whose value moved most is marked.
+    std::size_t most = 0;
+    for (std::size_t i = 1; i < delta.size(); ++i)
+      if (std::abs(delta[i]) > std::abs(delta[most])) most = i;
+    view.highlight = {static_cast<mdp::StateIndex>(most)};
+    view.mark = "largest change";
+    view.computation = computation_lines(text);
+    view.line = sw.stops ? 5 : 3;
     sec.steps.push_back({text,
                          {{"sweep", k},
                           {"before", values_json(m, sw.before)},
@@ -220,9 +274,12 @@ Narration narrate_value_iteration(const ValueIterationWalkthroughOptions& a) {
                           {"span", span},
                           {"max_change", sw.record.max_change},
                           {"policy_changes", sw.record.policy_changes},
-                          {"stops", sw.stops}}});
+                          {"stops", sw.stops}},
+                         std::move(view)});
   }
+  sec.pseudocode = kValueIterationCode;
   n.sections.push_back(std::move(sec));
+  n.page = dp_layout(lm, {"V", "Δ"});
 
   const mdp::Solution& sol = t.solution;
   const auto& last = t.sweeps.back();
@@ -367,6 +424,15 @@ Narration narrate_policy_iteration(const PolicyIterationWalkthroughOptions& a) {
     for (const auto& b : st.backups) backups.push_back(backup_json(m, b));
     nlohmann::json changed = nlohmann::json::array();
     for (mdp::StateIndex s : st.changed) changed.push_back(sname(m, s));
+    StepView view;
+    view.title = fmt::format("Iteration {}: evaluate π, then improve it ({} changed)", st.iteration,
+                             st.changed.size());
+    view.values = {ev.value};
+    view.arrows = policy_names(m, st.improved);
+    view.highlight = st.changed;
+    view.mark = "switches action";
+    view.computation = computation_lines(text);
+    view.line = st.changed.empty() ? 5 : 4;
     sec.steps.push_back({text,
                          {{"iteration", st.iteration},
                           {"policy", policy_json(m, st.policy)},
@@ -379,9 +445,12 @@ Narration narrate_policy_iteration(const PolicyIterationWalkthroughOptions& a) {
                           {"improvement", backups},
                           {"margin", st.margin},
                           {"improved", policy_json(m, st.improved)},
-                          {"changed", changed}}});
+                          {"changed", changed}},
+                         std::move(view)});
   }
+  sec.pseudocode = kPolicyIterationCode;
   n.sections.push_back(std::move(sec));
+  n.page = dp_layout(lm, {"v_π"});
 
   const mdp::Solution& sol = t.solution;
   std::vector<std::vector<std::string>> rows{{"state", "lower bound", "V", "upper bound"}};

@@ -38,6 +38,41 @@ nlohmann::json flight_json(const mdp::problems::FlightResult& f) {
           {"mean_seconds_up", mean_up}, {"mean_reward_per_step", f.mean_reward_per_step}};
 }
 
+// The cells as a grid for the page, from their centres: θ across (left to right), ω up the
+// rows (fast positive at the top); FAIL is only in the table.
+problems::GridLayout cell_grid(const mdp::problems::PendulumTask& task,
+                               const std::vector<std::string>& names) {
+  std::vector<double> thetas, omegas;
+  const StateIndex fail = task.fail_state();
+  for (StateIndex s = 0; s < task.num_states(); ++s) {
+    if (s == fail) continue;
+    const auto c = task.cell_centre(s);
+    thetas.push_back(c.theta);
+    omegas.push_back(c.omega);
+  }
+  auto distinct = [](std::vector<double> xs) {
+    std::sort(xs.begin(), xs.end());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    return xs;
+  };
+  const std::vector<double> th = distinct(thetas), om = distinct(omegas);
+  problems::GridLayout g;
+  g.rows = static_cast<int>(om.size());
+  g.cols = static_cast<int>(th.size());
+  g.cell_state.assign(static_cast<std::size_t>(g.rows * g.cols), -1);
+  g.cell_kind.assign(g.cell_state.size(), '.');
+  for (StateIndex s = 0; s < task.num_states() && s < static_cast<StateIndex>(names.size()); ++s) {
+    if (s == fail) continue;
+    const auto c = task.cell_centre(s);
+    const auto col = std::lower_bound(th.begin(), th.end(), c.theta) - th.begin();
+    const auto row = static_cast<std::ptrdiff_t>(om.size()) - 1 -
+                     (std::lower_bound(om.begin(), om.end(), c.omega) - om.begin());
+    g.cell_state[static_cast<std::size_t>(row * g.cols + col)] = s;
+  }
+  g.column_caption = "θ";
+  return g;
+}
+
 }  // namespace
 
 Narration narrate_learned_model(const LearnedModelWalkthroughOptions& a) {
@@ -147,6 +182,19 @@ Narration narrate_learned_model(const LearnedModelWalkthroughOptions& a) {
     text += "  counts → estimates:\n";
     for (const auto& line : split_lines(table(est))) text += "    " + line + "\n";
     text += fmt::format("  r̂(s,a) = Σ P̂·R̂ = {}\n\n", wnum(m.expected_rewards()[row], 4));
+    StepView view;
+    view.title = fmt::format("Pair {} of {}: cell {}, force {}", k + 1, trace.pairs.size(), s, f);
+    view.values.assign(3, std::vector<double>(names.size(), std::nan("")));
+    for (mdp::NonzeroIndex j = m.nz_begin(row); j < m.nz_end(row); ++j) {
+      const auto nx = static_cast<std::size_t>(m.next_states()[j]);
+      view.values[0][nx] = m.probabilities()[j];
+      view.values[1][nx] = static_cast<double>(learner.count(p.cell, p.action, m.next_states()[j]));
+      view.values[2][nx] = m.rewards()[j];
+    }
+    view.highlight = {p.cell};
+    view.mark = "sampled";
+    view.computation = computation_lines(text);
+    view.line = 3;
     sec.steps.push_back({text,
                          {{"pair", k + 1},
                           {"cell", s},
@@ -155,9 +203,19 @@ Narration narrate_learned_model(const LearnedModelWalkthroughOptions& a) {
                           {"counts", counts},
                           {"p_hat", phat},
                           {"r_hat", rhat},
-                          {"expected_reward", m.expected_rewards()[row]}}});
+                          {"expected_reward", m.expected_rewards()[row]}},
+                         std::move(view)});
   }
+  sec.pseudocode = {
+      "for every cell s and force a (the uniform-in-cell design):",
+      "  draw N states x uniformly inside cell s",
+      "  from each x, simulate one step of the true plant with force a; s' ← the cell reached",
+      "  n(s,a,s') ← how many land in s';  P̂(s'|s,a) ← n(s,a,s')/N",
+      "  R̂(s,a,s') ← the mean reward of the samples that land in s'",
+      "solve the learned MDP (P̂, R̂) exactly; fly its policy on the true plant",
+  };
   n.sections.push_back(std::move(sec));
+  n.page = {names, {"P̂(s'|s,a)", "n(s,a,s')", "R̂(s,a,s')"}, cell_grid(task, names)};
 
   // The exact solve of the learned model, and the policy flown on the true plant.
   mdp::SolveOptions o;

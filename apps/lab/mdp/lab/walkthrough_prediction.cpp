@@ -36,6 +36,34 @@ std::string episode_text(const std::vector<std::string>& names, const mdp::Recor
   return out + "terminal";
 }
 
+// First-visit MC prediction's box (Sutton & Barto §5.1), with the every-visit and constant-α
+// variants on its update line.
+const std::vector<std::string> kMonteCarloCode{
+    "Input: a policy π to evaluate",
+    "V(s) ← 0, Returns(s) ← an empty list, for every state s",
+    "loop for each episode:",
+    "  generate an episode following π: S0, A0, R1, S1, …, S(T−1), A(T−1), RT",
+    "  G ← 0",
+    "  for t = T−1, T−2, …, 0:",
+    "    G ← γ·G + R(t+1)",
+    "    if S_t is not in S0 … S(t−1) (first-visit only; every-visit always):",
+    "      append G to Returns(S_t); V(S_t) ← average(Returns(S_t))  (constant-α: V ← V + α·(G − "
+    "V))",
+};
+
+// Tabular TD(0) for estimating v_π (Sutton & Barto §6.1).
+const std::vector<std::string> kTd0Code{
+    "Input: the policy π to evaluate; step size α ∈ (0, 1]",
+    "V(s) ← 0 for every state s (V(terminal) = 0)",
+    "loop for each episode:",
+    "  initialise S",
+    "  loop for each step of the episode:",
+    "    A ← the action π gives for S; take A, observe R, S'",
+    "    V(S) ← V(S) + α·[R + γ·V(S') − V(S)]",
+    "    S ← S'",
+    "  until S is terminal",
+};
+
 void check_rates(const PredictionWalkthroughOptions& a) {
   if (!(a.gamma > 0.0 && a.gamma <= 1.0))
     throw mdp::InvalidArgument("--gamma must be in (0, 1], got " + wnum(a.gamma));
@@ -74,6 +102,9 @@ Narration narrate_monte_carlo(const MonteCarloWalkthroughOptions& a) {
   NarrationSection sec;
   sec.key = "episodes";
   sec.noun = "episodes";
+  // The three estimates as the page draws them: no value until a state's first return.
+  const double none = std::nan("");
+  std::vector<std::vector<double>> estimates(3, std::vector<double>(names.size(), none));
   for (std::size_t e = 0; e < t.episodes.size(); ++e) {
     const auto& et = t.episodes[e];
     const auto T = et.visits.size();
@@ -164,6 +195,18 @@ Narration narrate_monte_carlo(const MonteCarloWalkthroughOptions& a) {
     };
     nlohmann::json unvisited = nlohmann::json::array();
     for (mdp::StateIndex s : et.unvisited) unvisited.push_back(name(s));
+    StepView view;
+    view.title = fmt::format("Episode {} ({}): {} steps", e + 1, in.lines[e].origin, T);
+    const std::vector<mdp::UpdateRecord>* lists[] = {&et.first_visit, &et.every_visit,
+                                                     &et.constant_alpha};
+    for (std::size_t c = 0; c < 3; ++c)
+      for (const auto& u : *lists[c]) estimates[c][static_cast<std::size_t>(u.state)] = u.new_value;
+    view.values = estimates;
+    for (const auto& v : et.visits)
+      if (v.first_visit) view.highlight.push_back(v.state);
+    view.mark = "visited";
+    view.computation = computation_lines(text);
+    view.line = 8;
     sec.steps.push_back({text,
                          {{"episode", e + 1},
                           {"from", in.lines[e].origin},
@@ -172,9 +215,12 @@ Narration narrate_monte_carlo(const MonteCarloWalkthroughOptions& a) {
                           {"updates",
                            {{"first_visit", updates_json(et.first_visit, true)},
                             {"every_visit", updates_json(et.every_visit, true)},
-                            {"constant_alpha", updates_json(et.constant_alpha, false)}}}}});
+                            {"constant_alpha", updates_json(et.constant_alpha, false)}}}},
+                         std::move(view)});
   }
+  sec.pseudocode = kMonteCarloCode;
   n.sections.push_back(std::move(sec));
+  n.page = {names, {"first-visit V", "every-visit V", "constant-α V"}, std::nullopt};
 
   std::vector<std::vector<std::string>> rows{
       {"state", "first-visit returns", "V", "every-visit returns", "V", "constant-α V"}};
@@ -263,6 +309,13 @@ Narration narrate_td0(const Td0WalkthroughOptions& a) {
     text += fmt::format("  V({}) ← {} + {}·{} = {}\n", s, wnum(u.old_value), wnum(u.step_size),
                         factor(u.error), wnum(u.new_value));
     text += fmt::format("  V is now: {}\n\n", values(t.updates[i].value));
+    StepView view;
+    view.title = fmt::format("Transition {}: {} → {}, R = {}", i + 1, s, nx, signed_num(st.reward));
+    view.values = {t.updates[i].value};
+    view.highlight = {st.state};
+    if (!st.terminal) view.transition = std::make_pair(st.state, st.next);
+    view.computation = computation_lines(text);
+    view.line = 6;
     sec.steps.push_back({text,
                          {{"transition", i + 1},
                           {"state", s},
@@ -274,9 +327,12 @@ Narration narrate_td0(const Td0WalkthroughOptions& a) {
                           {"alpha", u.step_size},
                           {"old", u.old_value},
                           {"new", u.new_value},
-                          {"V", values_json(t.updates[i].value)}}});
+                          {"V", values_json(t.updates[i].value)}},
+                         std::move(view)});
   }
+  sec.pseudocode = kTd0Code;
   n.sections.push_back(std::move(sec));
+  n.page = {names, {"V"}, std::nullopt};
   n.conclusion = fmt::format("After {} {}: V = {}.\n", t.updates.size(),
                              t.updates.size() == 1 ? "update" : "updates", values(t.final_value));
   n.result = {{"V", values_json(t.final_value)}};
