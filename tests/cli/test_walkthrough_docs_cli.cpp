@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -134,4 +135,44 @@ TEST_CASE("walkthrough docs pages equal the binary's output byte for byte",
     }
   }
   CHECK(checked >= 6);
+}
+
+TEST_CASE("walkthrough docs link step-through pages equal to the binary's --format html",
+          "[cli][walkthrough][docs][html]") {
+  static const std::regex marker("^<!-- page: ([a-z0-9-]+[.]html) = mdplab (.*) -->$");
+  mdptest::RunOptions env;
+  env.env = {"LC_ALL=C.UTF-8", "LANG=C.UTF-8", "LC_CTYPE=C.UTF-8", "NO_COLOR=1", "PAGER="};
+  std::vector<std::string> walkthroughs_linked;
+  for (const auto& e : fs::directory_iterator(kPages)) {
+    if (e.path().extension() != ".md") continue;
+    const auto lines = lines_of(e.path());
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      std::smatch m;
+      if (!std::regex_match(lines[i], m, marker)) continue;
+      const std::string where =
+          "docs/walkthroughs/" + e.path().filename().string() + ":" + std::to_string(i + 1);
+      INFO(where << ": run scripts/gen-walkthrough-docs.sh to regenerate the page and its link");
+      // The link the script writes, then the end marker.
+      REQUIRE(i + 2 < lines.size());
+      CHECK(lines[i + 1].find("(pages/" + m[1].str() + ")") != std::string::npos);
+      CHECK(lines[i + 2] == "<!-- end page -->");
+      std::vector<std::string> args = split_words(m[2].str());
+      if (args.size() >= 2) walkthroughs_linked.push_back(args[1]);
+      args.insert(args.end(), {"--no-pager", "--format", "html"});
+      const auto r = mdptest::run_mdplab(args, env);
+      REQUIRE(r.exit_code == 0);
+      std::ifstream in(kPages / "pages" / m[1].str(), std::ios::binary);
+      REQUIRE(in);
+      const std::string committed((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
+      CHECK(committed == r.out);
+    }
+  }
+  // Every walkthrough's page links at least one step-through page.
+  for (const char* name : {"value-iteration", "policy-iteration", "monte-carlo", "td0",
+                           "sarsa-vs-q", "learned-model"}) {
+    INFO(name);
+    CHECK(std::find(walkthroughs_linked.begin(), walkthroughs_linked.end(), name) !=
+          walkthroughs_linked.end());
+  }
 }
