@@ -318,6 +318,55 @@ class WalkthroughPages(unittest.TestCase):
         ref.check(self, first, 0)
         ref.check(self, last, n - 1)
 
+    def test_compare_report(self):
+        """The compare report's step-through of the checkpoints (a grid problem)."""
+        page = os.path.join(OUT, "compare-report.html")
+        args = ["compare", "-l", "sarsa,q-learning", "--problem", "cliff-walk", "--episodes",
+                "60", "--runs", "3", "--seed", "4"]
+        run(args + ["--report", page])
+        data = json.loads(run(args + ["--format", "json"]))
+        names, exact = data["exact"]["state_names"], data["exact"]["v"]
+        optimal = data["exact"]["optimal_actions"]
+        labels = [l["label"] for l in data["learners"]]
+        cps = data["checkpoints"]
+        flat = [(l, c) for l in labels for c in range(len(cps))]
+        n = len(flat)
+        url = "file://" + os.path.abspath(page)
+        DRIVER.get("%s#step=2" % url)
+        self.assertEqual(severe_logs(), [])
+        for K in sorted({1, 2, len(cps), len(cps) + 1, n}):
+            snap = DRIVER.execute_async_script(GOTO_JS, K)
+            label, c = flat[K - 1]
+            self.assertEqual((snap["step"], snap["section"], snap["index"]), (K, label, c))
+            self.assertEqual(snap["status"], "Step %d of %d" % (K, n))
+            title = DRIVER.find_element(By.ID, "wt-title").text
+            self.assertIn("%s after %d %s" % (label, cps[c], data["unit"]), title)
+            v = snap["values"]
+            self.assertEqual(sorted(v), sorted(names))
+            for i, s in enumerate(names):
+                # The error column is the mean learned V minus the exact V of the JSON.
+                self.assertAlmostEqual(num(v[s]["V − exact V"]),
+                                       num(v[s]["mean learned V"]) - exact[i], delta=1e-9)
+            # Outlined: exactly the states whose shown greedy action is not an optimal one.
+            wrong = sorted(s for i, s in enumerate(names)
+                           if snap["greedy"].get(s) and snap["greedy"][s] not in optimal[i])
+            self.assertEqual(sorted(snap["marked"]), wrong)
+            # The RMS error shown is the JSON's at that checkpoint.
+            cp = data["learners"][labels.index(label)]["checkpoints"][c]
+            line = [l for l in snap["comp"].splitlines() if l.startswith("RMS error")][0]
+            shown = float(line.split(":")[1].split("±")[0].replace("\u2212", "-"))
+            self.assertAlmostEqual(shown, cp["rms_error"]["mean"],
+                                   delta=0.006 * abs(cp["rms_error"]["mean"]) + 1e-9)
+            if K < n:
+                self.assertEqual(DRIVER.execute_script(PRESS_JS, "ArrowRight")["step"], K + 1)
+        DRIVER.execute_async_script(GOTO_JS, len(cps))
+        DRIVER.execute_script("document.getElementById('wt-viewer').scrollIntoView()")
+        DRIVER.save_screenshot(os.path.join(OUT, "compare-report.png"))
+        self.assertEqual(severe_logs(), [])
+        root = ET.parse(page).getroot()  # well-formed XHTML
+        ids = {e.get("id") for e in root.iter() if e.get("id")}
+        self.assertTrue({"wt-static-first", "wt-static-last", "wt-viewer"} <= ids)
+
     def test_large_trace(self):
         """10^4 TD(0) transitions: the page opens and steps without a freeze."""
         data = os.path.join(OUT, "td0-10k.txt")

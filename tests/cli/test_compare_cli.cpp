@@ -213,7 +213,8 @@ TEST_CASE("mdplab compare writes a plot and a report", "[cli][compare]") {
   CHECK(count(svg, "<polyline") == 3);  // one line per learner …
   CHECK(count(svg, "<polygon") >= 3);   // … each with its band
   CHECK(html.rfind("<!DOCTYPE html>", 0) == 0);
-  CHECK(html.find("<script") == std::string::npos);
+  CHECK(count(html, "<script") == 2);  // the checkpoint step-through: its data and its code
+  CHECK(html.find("id=\"wt-static-last\"") != std::string::npos);
   CHECK(count(html, "http") == count(html, "http://www.w3.org/"));  // no external resources
   CHECK(count(html, "<figure>") >= 5 + 1 + 3);  // five curves, V*, one grid per learner
   // An unwritable path is an input error.

@@ -77,13 +77,16 @@ TEST_CASE("the report is well-formed self-contained XHTML with every section", "
   const Study st = small_study("cliff-walk", "q-learning,sarsa", false, 40, 3);
   const std::string html = html_report(st);
   CHECK(html.rfind("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\"", 0) == 0);
-  CHECK(html.find("<script") == std::string::npos);
+  // The only scripts are the checkpoint step-through's: its data and its inline code.
+  CHECK(count(html, "<script") == 2);
+  CHECK(html.find("<script type=\"application/json\" id=\"wt-data\">") != std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
   CHECK(html.find("src=") == std::string::npos);
   CHECK(count(html, "http") == count(html, "http://www.w3.org/"));
   // Five curves, the exact V* with π*, and one grid per learner; every SVG is namespaced so
   // that the page also parses as XML.
-  CHECK(count(html, "<svg xmlns=\"http://www.w3.org/2000/svg\"") == 5 + 1 + 2);
+  // … and the empty drawing of the checkpoint step-through, filled by its script.
+  CHECK(count(html, "<svg xmlns=\"http://www.w3.org/2000/svg\"") == 5 + 1 + 2 + 1);
   for (const char* id : {"settings", "curves", "final", "exact", "learned"})
     CHECK(html.find(std::string("<h2 id=\"") + id + "\"") != std::string::npos);
   CHECK(html.find("mdplab compare --problem cliff-walk") != std::string::npos);  // reproducible
@@ -127,7 +130,9 @@ TEST_CASE("headless Chromium renders the report without errors", "[apps][report]
   // The DOM as the HTML parser builds it: every SVG present, no parser complaint.
   REQUIRE(chromium("--dump-dom", base + ".html", base + "-html") == 0);
   const std::string dom = slurp(base + "-html.stdout");
-  CHECK(count(dom, "<svg") == 5 + 1 + 3 + 5);  // outer charts hold a nested clip viewport
+  // Outer charts hold a nested clip viewport; the checkpoint step-through adds its drawing and
+  // the heat maps of its static first and last steps.
+  CHECK(count(dom, "<svg") == 5 + 1 + 3 + 5 + 1 + 2);
   CHECK(count(dom, "<figure>") == 5 + 1 + 3);
   CHECK(dom.find("parsererror") == std::string::npos);
   CHECK(dom.find("What the learners ended with") != std::string::npos);

@@ -151,6 +151,10 @@ Comparison compare_learners(const Mdp& m, const Environment& env, const ExactRef
       rc.episodes = e.episodes;
       rc.steps = e.steps;
       rc.metrics = evaluator.of(learner);
+      if (o.keep_estimates) {
+        rc.values = learner.state_values();
+        rc.greedy = learner.greedy_actions();
+      }
     };
     const std::int64_t offset = static_cast<std::int64_t>(j) * o.runs * budget;
     if (o.on_progress)

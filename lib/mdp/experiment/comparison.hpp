@@ -49,6 +49,9 @@ struct ComparisonOptions {
   /// Report the online return as reward per step rather than per episode (continuing tasks,
   /// whose "episodes" are only cut by a step limit).
   bool online_per_step = false;
+  /// Keep each run's V and greedy actions at every checkpoint (`RunCheckpoint::values`), for a
+  /// report that steps through them; costs runs × checkpoints × states numbers.
+  bool keep_estimates = false;
   /// Called about ten times a second with the work done and the total (episodes or steps,
   /// summed over all runs of all learners); returning false stops the comparison (the
   /// result is then partial).
@@ -66,6 +69,10 @@ struct RunCheckpoint {
   double window_reward = 0.0;
   std::int64_t window_episodes = 0;  ///< episodes in the window
   std::int64_t window_steps = 0;     ///< steps in the window
+  /// With `ComparisonOptions::keep_estimates`: V per state there (max_a Q for control) and,
+  /// for control, the greedy action position per state (-1 terminal), for step-through reports.
+  std::vector<double> values;
+  std::vector<int> greedy;  ///< see `values`
 };
 
 /// One learner at one checkpoint, over the runs that reached it. Values are in maximisation

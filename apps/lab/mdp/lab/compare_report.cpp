@@ -189,6 +189,8 @@ Study run_study(StudySetup setup, const std::function<bool(std::int64_t, std::in
     o.checkpoints =
         mdp::log_checkpoints(su.training.budget, su.training.continuing ? su.training.limit : 10);
   o.online_per_step = su.training.continuing;
+  // The report steps through the learners' greedy policies on a grid, checkpoint by checkpoint.
+  o.keep_estimates = su.grid.has_value() && m.num_states() <= 2500;
   o.on_progress = progress;
   st.result = mdp::compare_learners(m, env, st.ref, learners, o);
   return st;

@@ -11,6 +11,7 @@
 #include "mdp/lab/format.hpp"
 #include "mdp/lab/model_source.hpp"
 #include "mdp/lab/svg_plot.hpp"
+#include "mdp/lab/walkthrough_page.hpp"
 
 namespace mdp::lab {
 
@@ -142,6 +143,90 @@ std::string action_list(const mdp::Mdp& m, const std::vector<mdp::RowIndex>& row
   return out;
 }
 
+// The learners' greedy policies and value errors on the grid, checkpoint by checkpoint, as a
+// narration for the step-through viewer (walkthrough_page.hpp): a section per learner, a step
+// per checkpoint, the mean V over the runs that reached it, its error against the exact V, the
+// majority greedy action, and the states where that action is not optimal. Needs the runs'
+// estimates (`ComparisonOptions::keep_estimates`); empty when they were not kept.
+Narration checkpoint_narration(const Study& st) {
+  Narration n;
+  const auto& su = st.setup;
+  const mdp::Mdp& m = *su.m;
+  const bool control = st.control();
+  const auto S = static_cast<std::size_t>(m.num_states());
+  n.name = "checkpoints";
+  n.page = {m.state_names(), {"mean learned V", "V − exact V"}, su.grid};
+  const auto& r = st.result;
+  for (std::size_t j = 0; j < r.learners.size(); ++j) {
+    const auto& l = r.learners[j];
+    if (!l.ran || l.runs.empty()) continue;
+    NarrationSection sec;
+    sec.key = l.label;
+    sec.heading = l.label + ": " + (control ? "greedy policy and " : "") + "value error";
+    for (std::size_t c = 0; c < r.checkpoints.size(); ++c) {
+      std::vector<double> sum(S, 0.0);
+      std::vector<std::vector<int>> votes(S);
+      int runs = 0;
+      for (const auto& run : l.runs) {
+        const mdp::RunCheckpoint& rc = run[c];
+        if (!rc.reached || rc.values.size() != S) continue;
+        ++runs;
+        for (std::size_t s = 0; s < S; ++s) {
+          sum[s] += rc.values[s];
+          if (control && s < rc.greedy.size()) votes[s].push_back(rc.greedy[s]);
+        }
+      }
+      if (runs == 0) continue;
+      StepView v;
+      v.values.assign(2, std::vector<double>(S));
+      std::vector<std::string> majority(S);
+      for (std::size_t s = 0; s < S; ++s) {
+        const double mean = sum[s] / runs;
+        v.values[0][s] = m.to_user_value(mean);
+        v.values[1][s] = m.to_user_value(mean) - m.to_user_value(st.ref.v[s]);
+      }
+      if (control) {
+        v.arrows.assign(S, "");
+        for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
+          const auto i = static_cast<std::size_t>(s);
+          if (m.is_terminal(s) || votes[i].empty()) continue;
+          // The action most runs chose (the first on a tie, as majority_greedy breaks them).
+          std::vector<int> count(static_cast<std::size_t>(m.num_actions_in(s)), 0);
+          for (int a : votes[i])
+            if (a >= 0 && a < m.num_actions_in(s)) ++count[static_cast<std::size_t>(a)];
+          const auto best = std::max_element(count.begin(), count.end()) - count.begin();
+          const mdp::RowIndex k = m.row_begin(s) + static_cast<mdp::RowIndex>(best);
+          v.arrows[i] = m.row_action_name(k);
+          const auto& opt = st.ref.optimal_rows[i];
+          if (std::find(opt.begin(), opt.end(), k) == opt.end()) v.highlight.push_back(s);
+        }
+        v.mark = "greedy action not optimal";
+      }
+      v.title = fmt::format("{} after {} {} ({} runs)", l.label, r.checkpoints[c],
+                            checkpoint_unit(st), runs);
+      for (Metric metric : study_metrics(st)) {
+        const MetricCell cell = metric_cell(st, j, c, metric);
+        v.computation.push_back(fmt::format("{}: {}{}{}", metric_short_title(st, metric), cell.mean,
+                                            cell.ci.empty() ? "" : " ± " + cell.ci,
+                                            cell.note.empty() ? "" : " " + cell.note));
+      }
+      if (control)
+        v.computation.push_back(
+            fmt::format("{} states where the majority greedy action is not optimal (outlined)",
+                        v.highlight.size()));
+      nlohmann::json data{{"learner", l.label},
+                          {"checkpoint", r.checkpoints[c]},
+                          {"runs", runs},
+                          {"mean_value", v.values[0]},
+                          {"error", v.values[1]}};
+      if (control) data["greedy"] = v.arrows;
+      sec.steps.push_back({v.title + "\n", std::move(data), std::move(v)});
+    }
+    n.sections.push_back(std::move(sec));
+  }
+  return n;
+}
+
 }  // namespace
 
 std::string html_report(const Study& st) {
@@ -156,7 +241,10 @@ std::string html_report(const Study& st) {
   o += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n";
   o += "<meta name=\"generator\" content=\"mdplab " MDPLAB_VERSION "\"/>\n";
   o += fmt::format("<title>mdplab compare: {}</title>\n", escape(su.source));
-  o += "<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n<main>\n";
+  // The step-through of the checkpoints (grid problems, whose estimates the study kept).
+  const StepThrough steps = su.grid ? step_through(checkpoint_narration(st)) : StepThrough{};
+  o += "<style>" + std::string(kStyle) + (steps.body.empty() ? "" : steps.style) +
+       "</style>\n</head>\n<body>\n<main>\n";
 
   // Title and one paragraph on what the page shows.
   std::string names;
@@ -343,9 +431,19 @@ std::string html_report(const Study& st) {
     o += "</tbody>\n</table>\n";
   }
 
+  if (!steps.body.empty()) {
+    o += "<h2 id=\"checkpoints\">Step through the checkpoints</h2>\n<p>Each learner's mean "
+         "learned V over the runs at every checkpoint, its error against the exact V" +
+         std::string(control ? ", and the greedy action most runs chose; an outlined cell's "
+                               "greedy action is not optimal"
+                             : "") +
+         ". Keys: ← → step, Home/End, Space play/pause; <code>#step=K</code> opens at step K."
+         "</p>\n" +
+         steps.body;
+  }
   o += "<footer>Made by mdplab " MDPLAB_VERSION
        " (<code>mdplab compare</code>; docs/compare.md explains every measure). "
-       "Self-contained: no script and no external resource.</footer>\n";
+       "Self-contained: inline CSS, SVG and a small script, no external resource.</footer>\n";
   o += "</main>\n</body>\n</html>\n";
   return o;
 }

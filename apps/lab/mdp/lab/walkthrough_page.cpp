@@ -31,6 +31,10 @@ pre { background: var(--soft); border: 1px solid var(--line); border-radius: 6px
   font: 13px/1.45 ui-monospace, "DejaVu Sans Mono", Menlo, Consolas, monospace; white-space: pre-wrap;
   overflow-x: auto; margin: 0; }
 #wt-computation { max-height: 560px; overflow-y: auto; }
+)";
+
+// The viewer's own rules (also used inside the compare report).
+const char* const kViewerStyle = R"(
 .controls { position: sticky; top: 0; background: #ffffffee; padding: 8px 0; display: flex;
   flex-wrap: wrap; gap: 8px; align-items: center; border-bottom: 1px solid var(--line); z-index: 1; }
 .controls button { font: inherit; padding: 4px 12px; border: 1px solid #8c959f; border-radius: 6px;
@@ -243,71 +247,77 @@ std::string static_step(const Narration& n, const std::vector<FlatStep>& flat, s
   return out + "</section>\n";
 }
 
+constexpr const char* kViewerFormat =
+    "<section id=\"wt-viewer\" hidden=\"hidden\" aria-label=\"Step-through of the {} "
+    "steps\">\n"
+    "<div class=\"controls\" role=\"toolbar\" aria-label=\"Step controls\">\n"
+    "<button type=\"button\" id=\"wt-first\" aria-label=\"First step\">« First</button>\n"
+    "<button type=\"button\" id=\"wt-prev\" aria-label=\"Previous step\">◀ Prev</button>\n"
+    "<button type=\"button\" id=\"wt-play\" aria-pressed=\"false\">▶ Play</button>\n"
+    "<button type=\"button\" id=\"wt-next\" aria-label=\"Next step\">Next ▶</button>\n"
+    "<button type=\"button\" id=\"wt-last\" aria-label=\"Last step\">Last »</button>\n"
+    "<label>Speed <select id=\"wt-speed\">"
+    "<option value=\"0.5\">0.5 steps/s</option><option value=\"1\">1 step/s</option>"
+    "<option value=\"2\" selected=\"selected\">2 steps/s</option>"
+    "<option value=\"5\">5 steps/s</option><option value=\"20\">20 steps/s</option>"
+    "<option value=\"100\">100 steps/s</option></select></label>\n"
+    "<input type=\"range\" id=\"wt-slider\" min=\"1\" max=\"{}\" value=\"1\" "
+    "aria-label=\"Step\"/>\n"
+    "<span id=\"wt-status\" role=\"status\" aria-live=\"polite\">Step 1 of {}</span>\n"
+    "<span class=\"keys\">Keys: ← → step · Home/End · Space play/pause</span>\n"
+    "</div>\n"
+    "<div id=\"wt-step\" data-step=\"1\">\n"
+    "<p class=\"muted\" id=\"wt-section\"></p>\n<h2 id=\"wt-title\"></h2>\n"
+    "<div class=\"panes\">\n"
+    "<figure id=\"wt-drawing\"><svg xmlns=\"http://www.w3.org/2000/svg\" id=\"wt-grid\" "
+    "role=\"img\" aria-label=\"grid\"></svg></figure>\n"
+    "<div><h3>Computation</h3>\n<pre id=\"wt-computation\"></pre></div>\n"
+    "<div id=\"wt-code-box\"><h3>Algorithm</h3>\n<ol class=\"code\" id=\"wt-code\"></ol>"
+    "</div>\n</div>\n"
+    "<div id=\"wt-values-box\"><h3>Values after the step</h3>\n<table id=\"wt-values\">"
+    "</table></div>\n</div>\n</section>\n";
+
 }  // namespace
 
-std::string walkthrough_page(const Narration& n) {
+StepThrough step_through(const Narration& n) {
   const std::vector<FlatStep> flat = flat_steps(n);
+  StepThrough st;
+  st.style = kViewerStyle;
+  if (flat.empty()) return st;
+  std::string& out = st.body;
+  // The viewer, shown by the script; the static steps below are what a reader without
+  // JavaScript sees (the script hides them).
+  out += fmt::format(kViewerFormat, flat.size(), flat.size(), flat.size());
+  out +=
+      "<section id=\"wt-static\">\n<p class=\"muted\">Without JavaScript this page shows "
+      "the first and the last step; with it, every step can be stepped through.</p>\n";
+  out += static_step(n, flat, 0, "first");
+  if (flat.size() > 1) out += static_step(n, flat, flat.size() - 1, "last");
+  out += "</section>\n";
+  out += "<script type=\"application/json\" id=\"wt-data\">" +
+         script_safe_json(page_data(n, flat)) + "</script>\n";
+  out +=
+      std::string("<script>//<![CDATA[\n") + page_detail::kWalkthroughScript + "//]]>\n</script>\n";
+  return st;
+}
+
+std::string walkthrough_page(const Narration& n) {
+  const StepThrough parts = step_through(n);
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!DOCTYPE html>\n"
       "<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\" xml:lang=\"en\">\n<head>\n"
       "<meta charset=\"UTF-8\"/>\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n";
   out += "<title>mdplab walkthrough: " + escape(n.name) + "</title>\n<style>" + kPageStyle +
-         "</style>\n</head>\n<body>\n<main>\n";
+         parts.style + "</style>\n</head>\n<body>\n<main>\n";
   out += "<h1>Walkthrough: " + escape(n.name) + "</h1>\n";
   out += "<details open=\"open\"><summary>About this run</summary>\n<pre>" + escape(n.intro) +
          "</pre></details>\n";
-  if (flat.empty()) {
-    out += "<p>This run has no steps.</p>\n";
-  } else {
-    // The viewer, shown by the script; the static steps below are what a reader without
-    // JavaScript sees (the script hides them).
-    out += fmt::format(
-        "<section id=\"wt-viewer\" hidden=\"hidden\" aria-label=\"Step-through of the {} "
-        "steps\">\n"
-        "<div class=\"controls\" role=\"toolbar\" aria-label=\"Step controls\">\n"
-        "<button type=\"button\" id=\"wt-first\" aria-label=\"First step\">« First</button>\n"
-        "<button type=\"button\" id=\"wt-prev\" aria-label=\"Previous step\">◀ Prev</button>\n"
-        "<button type=\"button\" id=\"wt-play\" aria-pressed=\"false\">▶ Play</button>\n"
-        "<button type=\"button\" id=\"wt-next\" aria-label=\"Next step\">Next ▶</button>\n"
-        "<button type=\"button\" id=\"wt-last\" aria-label=\"Last step\">Last »</button>\n"
-        "<label>Speed <select id=\"wt-speed\">"
-        "<option value=\"0.5\">0.5 steps/s</option><option value=\"1\">1 step/s</option>"
-        "<option value=\"2\" selected=\"selected\">2 steps/s</option>"
-        "<option value=\"5\">5 steps/s</option><option value=\"20\">20 steps/s</option>"
-        "<option value=\"100\">100 steps/s</option></select></label>\n"
-        "<input type=\"range\" id=\"wt-slider\" min=\"1\" max=\"{}\" value=\"1\" "
-        "aria-label=\"Step\"/>\n"
-        "<span id=\"wt-status\" role=\"status\" aria-live=\"polite\">Step 1 of {}</span>\n"
-        "<span class=\"keys\">Keys: ← → step · Home/End · Space play/pause</span>\n"
-        "</div>\n"
-        "<div id=\"wt-step\" data-step=\"1\">\n"
-        "<p class=\"muted\" id=\"wt-section\"></p>\n<h2 id=\"wt-title\"></h2>\n"
-        "<div class=\"panes\">\n"
-        "<figure id=\"wt-drawing\"><svg xmlns=\"http://www.w3.org/2000/svg\" id=\"wt-grid\" "
-        "role=\"img\" aria-label=\"grid\"></svg></figure>\n"
-        "<div><h3>Computation</h3>\n<pre id=\"wt-computation\"></pre></div>\n"
-        "<div id=\"wt-code-box\"><h3>Algorithm</h3>\n<ol class=\"code\" id=\"wt-code\"></ol>"
-        "</div>\n</div>\n"
-        "<div id=\"wt-values-box\"><h3>Values after the step</h3>\n<table id=\"wt-values\">"
-        "</table></div>\n</div>\n</section>\n",
-        flat.size(), flat.size(), flat.size());
-    out +=
-        "<section id=\"wt-static\">\n<p class=\"muted\">Without JavaScript this page shows "
-        "the first and the last step; with it, every step can be stepped through.</p>\n";
-    out += static_step(n, flat, 0, "first");
-    if (flat.size() > 1) out += static_step(n, flat, flat.size() - 1, "last");
-    out += "</section>\n";
-  }
+  out += parts.body.empty() ? "<p>This run has no steps.</p>\n" : parts.body;
   out += "<h2>Conclusion</h2>\n<pre>" + escape(n.conclusion) + "</pre>\n";
   out +=
-      "<p class=\"muted\">Generated by mdplab; the data of every step is embedded below (the "
-      "same numbers as <code>--format json</code>).</p>\n</main>\n";
-  out += "<script type=\"application/json\" id=\"wt-data\">" +
-         script_safe_json(page_data(n, flat)) + "</script>\n";
-  if (!flat.empty())
-    out += std::string("<script>//<![CDATA[\n") + page_detail::kWalkthroughScript +
-           "//]]>\n</script>\n";
+      "<p class=\"muted\">Generated by mdplab; the data of every step is embedded in the "
+      "page (the same numbers as <code>--format json</code>).</p>\n</main>\n";
   return out + "</body>\n</html>\n";
 }
 

@@ -17,6 +17,17 @@
 
 namespace mdp::lab {
 
+/// The step-through of a narration as parts of another XHTML page (the compare report): the
+/// CSS for its style element, and the markup — the viewer, the static first and last steps, the
+/// embedded data and the script. One per page (the ids are fixed).
+struct StepThrough {
+  std::string style;  ///< CSS rules of the viewer
+  std::string body;   ///< the markup, to place inside the body element
+};
+
+/// The step-through of `n` (empty markup when it has no steps).
+StepThrough step_through(const Narration& n);
+
 /// The page of `n`, with every step of every section (steps are numbered 1.. across sections).
 /// The embedded trace is `narration_json(n, 0)`, the same numbers as `--format json`.
 std::string walkthrough_page(const Narration& n);
