@@ -65,8 +65,12 @@ endif()
 # The walkthrough pages in a real headless browser (Debian's chromium, chromium-driver and
 # python3-selenium): one browser session for every page; skipped (exit 77) when they are absent.
 # Screenshots of each page at a middle step land in the build tree for a person to look at.
-add_test(NAME "browser: walkthrough pages step through in headless Chromium"
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_walkthrough_pages.py
-                 $<TARGET_FILE:mdplab_app> ${CMAKE_CURRENT_BINARY_DIR}/browser)
-set_tests_properties("browser: walkthrough pages step through in headless Chromium"
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+# Not in the sanitizer build: it checks what the browser shows against the JSON trace, and the
+# page builder it exercises is run under the sanitizers by the lab and CLI walkthrough tests.
+if(NOT MDPLAB_SANITIZE)
+  add_test(NAME "browser: walkthrough pages step through in headless Chromium"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_walkthrough_pages.py
+                   $<TARGET_FILE:mdplab_app> ${CMAKE_CURRENT_BINARY_DIR}/browser)
+  set_tests_properties("browser: walkthrough pages step through in headless Chromium"
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+endif()
