@@ -11,7 +11,7 @@ set(MDPLAB_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/mdplab)
 # picked up without a list to keep: each include root holds only mdp/.
 foreach(root lib problems apps/lab)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${root}/mdp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-          FILES_MATCHING PATTERN "*.hpp")
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "distributed" EXCLUDE)
 endforeach()
 
 set_target_properties(mdplab_problems PROPERTIES EXPORT_NAME problems)

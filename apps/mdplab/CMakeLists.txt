@@ -8,6 +8,9 @@ target_compile_definitions(mdplab_cli PUBLIC MDPLAB_VERSION="${PROJECT_VERSION}"
 target_link_libraries(mdplab_cli PUBLIC mdplab mdplab_problems mdplab_lab CLI11::CLI11
                                         nlohmann_json::nlohmann_json fmt::fmt OpenMP::OpenMP_CXX
                                  PRIVATE mdplab_options)
+if(TARGET mdplab_distributed)
+  target_link_libraries(mdplab_cli PUBLIC mdplab_distributed)
+endif()
 # cli.hpp brings CLI11 and json into almost every file here: parse them (and fmt) once.
 target_precompile_headers(mdplab_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h>
                                              <string> <vector>)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "backend.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mdp/lab/policy_file.hpp"
@@ -24,9 +25,26 @@ struct EvaluateArgs {
   std::int64_t max_iterations = 100'000;
   bool q = false;
   Format format = Format::text;
+  std::string backend = "serial";
 };
 
+void print_evaluation(const EvaluateArgs& a, const LoadedModel& lm, const PolicyInput& in,
+                      const mdp::Evaluation& ev, const nlohmann::json* distributed);
+
 void run_evaluate(const EvaluateArgs& a) {
+  check_backend(a.backend);
+  if (a.backend == "petsc") {
+    PetscEvaluateRequest req{a.model, a.policy, a.tolerance, a.max_iterations};
+    std::optional<LoadedModel> lm;
+    PolicyInput in;
+    mdp::Evaluation ev;
+    nlohmann::json extra;
+    if (run_evaluate_petsc(req, lm, in, ev, extra)) {
+      if (a.format == Format::text) print_notes(*lm);
+      print_evaluation(a, *lm, in, ev, &extra);
+    }
+    return;
+  }
   LoadedModel lm = load_model(a.model);
   const mdp::Mdp& m = lm.mdp;
   if (a.format == Format::text) print_notes(lm);
@@ -37,6 +55,12 @@ void run_evaluate(const EvaluateArgs& a) {
   eo.max_iterations = a.max_iterations;
   const mdp::Evaluation ev = in.stochastic ? mdp::evaluate_policy(m, in.distribution, eo)
                                            : mdp::evaluate_policy(m, in.deterministic, eo);
+  print_evaluation(a, lm, in, ev, nullptr);
+}
+
+void print_evaluation(const EvaluateArgs& a, const LoadedModel& lm, const PolicyInput& in,
+                      const mdp::Evaluation& ev, const nlohmann::json* distributed) {
+  const mdp::Mdp& m = lm.mdp;
   const std::vector<double> q = a.q ? mdp::q_values(m, ev.value) : std::vector<double>{};
   const bool cost = m.sense() == mdp::Sense::cost;
 
@@ -84,6 +108,10 @@ void run_evaluate(const EvaluateArgs& a) {
     j["iterations"] = ev.iterations;
     j["seconds"] = ev.seconds;
     j["notes"] = notes_json(lm);
+    if (distributed) {
+      j["backend"] = "petsc";
+      j["distributed"] = *distributed;
+    }
     if (a.q) {
       nlohmann::json qj = nlohmann::json::array();
       for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
@@ -108,7 +136,10 @@ void run_evaluate(const EvaluateArgs& a) {
       "method  {} evaluation in {:.3g} s ({} {}); every value is within {} of the policy's exact "
       "value\n        (residual {} times at most {} expected {}steps to termination)\n\n",
       mdp::to_string(ev.method), ev.seconds, ev.iterations,
-      ev.method == mdp::EvaluationMethod::direct ? "refinement steps" : "BiCGSTAB iterations",
+      ev.method == mdp::EvaluationMethod::direct
+          ? "refinement steps"
+          : (distributed ? distributed->value("ksp_type", std::string("Krylov")) + " iterations"
+                         : "BiCGSTAB iterations"),
       num(ev.error_bound, 3), num(ev.residual, 3), num(ev.inverse_norm, 6),
       m.discount() < 1.0 ? "discounted " : "");
   std::vector<std::string> header{"state", cost ? "cost" : "value", "policy"};
@@ -154,6 +185,7 @@ void add_evaluate_command(CLI::App& app) {
       ->default_val(100'000)
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--q", args->q, "Also print the policy's Q(s, a) for every state and action");
+  add_backend_option(cmd, args->backend);
   add_format_option(cmd, args->format);
   cmd->callback([args] { run_evaluate(*args); });
 }

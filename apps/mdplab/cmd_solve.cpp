@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 
+#include "backend.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mdp/lab/render.hpp"
@@ -33,6 +34,8 @@ struct SolveArgs {
   bool q = false;
   bool render = false;
   Format format = Format::text;
+  std::string backend = "serial";
+  double ksp_alpha = 1e-4;
 };
 
 mdp::SolveOptions solve_options(const SolveArgs& a) {
@@ -93,6 +96,24 @@ void run_horizon(const SolveArgs& a, const LoadedModel& lm) {
 }
 
 void run_solve(const SolveArgs& a) {
+  check_backend(a.backend);
+  if (a.backend == "petsc") {
+    if (a.horizon >= 0 || !(a.method == "vi" || a.method == "mpi" || a.method == "pi"))
+      throw mdp::InvalidArgument(
+          "--backend petsc runs --method vi, mpi or pi (" +
+          (a.horizon >= 0 ? std::string("--horizon") : "--method " + a.method) +
+          " is serial only)");
+    PetscSolveRequest req;
+    req.model = a.model;
+    req.method = a.method;
+    req.options = solve_options(a);
+    req.alpha = a.ksp_alpha;
+    req.trace = a.trace;
+    req.render = a.render;
+    req.format = a.format;
+    run_solve_petsc(req);
+    return;
+  }
   LoadedModel lm = load_model(a.model);
   if (a.format == Format::text) print_notes(lm);
   if (a.horizon >= 0) {
@@ -167,6 +188,12 @@ void add_solve_command(CLI::App& app) {
   cmd->add_flag("--render", args->render,
                 "Grid problems: also draw the value as a heat table and every optimal action "
                 "as arrows (text output)");
+  add_backend_option(cmd, args->backend);
+  cmd->add_option("--ksp-alpha", args->ksp_alpha,
+                  "--backend petsc, --method pi: each Krylov solve stops at a residual below "
+                  "this times the outer residual max|Tv - v| (inexact policy iteration)")
+      ->default_val(1e-4)
+      ->check(CLI::PositiveNumber);
   add_format_option(cmd, args->format);
   cmd->callback([args] { run_solve(*args); });
 }

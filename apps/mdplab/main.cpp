@@ -3,6 +3,7 @@
 #include <iostream>
 #include <string>
 
+#include "backend.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "mdp/model/error.hpp"
@@ -41,6 +42,9 @@ std::string flag_hint(const mdp::Error& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under MPI only rank 0 writes; PETSc's own options are kept for the petsc backend.
+  mdplab::silence_secondary_ranks();
+  mdplab::take_petsc_options(argc, argv);
   CLI::App app{"mdplab " MDPLAB_VERSION
                " - finite Markov decision processes: exact solvers with certified bounds, and "
                "model-free learners checked against them.\n"};

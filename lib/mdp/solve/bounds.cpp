@@ -12,13 +12,10 @@ namespace {
 
 constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;
 
-struct Extremes {
-  double lo, hi, max_abs_delta, max_abs_w;
-};
+}  // namespace
 
-Extremes extremes(const std::vector<double>& v, const std::vector<double>& w) {
+BackupExtremes backup_extremes(const double* v, const double* w, std::size_t S) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, mad = 0.0, maw = 0.0;
-  const std::size_t S = v.size();
 #pragma omp parallel for schedule(static) reduction(min   \
                                                     : lo) \
     reduction(max                                         \
@@ -33,10 +30,16 @@ Extremes extremes(const std::vector<double>& v, const std::vector<double>& w) {
   return {lo, hi, mad, maw};
 }
 
+namespace {
+
+BackupExtremes extremes(const std::vector<double>& v, const std::vector<double>& w) {
+  return backup_extremes(v.data(), w.data(), v.size());
+}
+
 // The computed Δ̂ = fl(ŵ − v) with ŵ = Tv + e, |e| ≤ ρ, is within ρ + u|Δ̂| of the true Δ; so the
 // true bounds are the computed ones widened by ρ(1 + γ/(1−γ)) = ρ/(1−γ), by γ/(1−γ) u max|Δ̂|,
 // and by the few roundings of forming w + c·Δ (8u of the magnitudes involved).
-double slack(double gamma, double rho, const Extremes& x) {
+double slack(double gamma, double rho, const BackupExtremes& x) {
   const double c = gamma / (1.0 - gamma);
   return rho / (1.0 - gamma) + c * kUnit * x.max_abs_delta +
          8.0 * kUnit * (x.max_abs_w + c * x.max_abs_delta);
@@ -51,24 +54,31 @@ double backup_rounding(const Mdp& m, const std::vector<double>& v) {
   double rmax = 0.0, vmax = 0.0;
   for (double r : m.expected_rewards()) rmax = std::max(rmax, std::abs(r));
   for (double x : v) vmax = std::max(vmax, std::abs(x));
-  return 1.01 * static_cast<double>(longest + 3) * kUnit * (rmax + m.discount() * vmax);
+  return backup_rounding_bound(longest, rmax, m.discount(), vmax);
+}
+
+double backup_rounding_bound(NonzeroIndex longest_row, double max_abs_reward, double gamma,
+                             double max_abs_value) {
+  return 1.01 * static_cast<double>(longest_row + 3) * kUnit *
+         (max_abs_reward + gamma * max_abs_value);
+}
+
+MacqueenShifts macqueen_shifts(double gamma, double rho, const BackupExtremes& x) {
+  const double c = gamma / (1.0 - gamma);
+  const double sl = slack(gamma, rho, x);
+  return {c * x.lo - sl, c * x.hi + sl, c * (x.lo + x.hi) / 2.0, c * (x.hi - x.lo) / 2.0 + sl, sl};
 }
 
 double macqueen_half_width(const Mdp& m, const std::vector<double>& v, const std::vector<double>& w,
                            double rho, double* rounding) {
-  const double gamma = m.discount();
-  const Extremes x = extremes(v, w);
-  const double sl = slack(gamma, rho, x);
-  if (rounding) *rounding = sl;
-  return gamma / (1.0 - gamma) * (x.hi - x.lo) / 2.0 + sl;
+  const MacqueenShifts sh = macqueen_shifts(m.discount(), rho, extremes(v, w));
+  if (rounding) *rounding = sh.slack;
+  return sh.half_width;
 }
 
 double macqueen_certificate(const Mdp& m, const std::vector<double>& v,
                             const std::vector<double>& w, double rho, Solution& sol) {
-  const double gamma = m.discount();
-  const double c = gamma / (1.0 - gamma);
-  const Extremes x = extremes(v, w);
-  const double sl = slack(gamma, rho, x);
+  const MacqueenShifts sh = macqueen_shifts(m.discount(), rho, extremes(v, w));
   const std::size_t S = v.size();
   sol.value.resize(S);
   sol.lower.resize(S);
@@ -78,11 +88,11 @@ double macqueen_certificate(const Mdp& m, const std::vector<double>& v,
       sol.value[s] = sol.lower[s] = sol.upper[s] = 0.0;
       continue;
     }
-    sol.lower[s] = w[s] + c * x.lo - sl;
-    sol.upper[s] = w[s] + c * x.hi + sl;
-    sol.value[s] = w[s] + c * (x.lo + x.hi) / 2.0;
+    sol.lower[s] = w[s] + sh.lower_shift;
+    sol.upper[s] = w[s] + sh.upper_shift;
+    sol.value[s] = w[s] + sh.value_shift;
   }
-  sol.error_bound = c * (x.hi - x.lo) / 2.0 + sl;
+  sol.error_bound = sh.half_width;
   return sol.error_bound;
 }
 

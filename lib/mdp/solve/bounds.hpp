@@ -37,4 +37,40 @@ double macqueen_certificate(const Mdp& m, const std::vector<double>& v,
 double macqueen_half_width(const Mdp& m, const std::vector<double>& v, const std::vector<double>& w,
                            double rho, double* rounding = nullptr);
 
+// ---- the formulas themselves, for callers that hold the model in pieces --------------------
+// A distributed solver (lib/mdp/distributed) owns a block of states per process: it forms the
+// extremes below from its block, combines them with global max/min reductions, and then
+// certifies with exactly these functions, so its bound is the serial bound.
+
+/// The extremes of Δ = w − v that the MacQueen bounds need, over every state (a terminal
+/// state holds 0 in both v and w, so it counts as Δ = 0, as in `macqueen_certificate`).
+struct BackupExtremes {
+  double lo;             ///< min Δ (+∞ when there is no state)
+  double hi;             ///< max Δ (−∞ when there is no state)
+  double max_abs_delta;  ///< max |Δ|
+  double max_abs_w;      ///< max |w|
+};
+
+/// The extremes of `w − v` over the `n` entries given.
+BackupExtremes backup_extremes(const double* v, const double* w, std::size_t n);
+
+/// `backup_rounding` from its ingredients: the longest row (nonzeros), max |r(s,a)|, γ and
+/// max |v|, each of them a global maximum.
+double backup_rounding_bound(NonzeroIndex longest_row, double max_abs_reward, double gamma,
+                             double max_abs_value);
+
+/// The certified interval of every state from the global extremes of one backup w = Tv:
+/// lower(s) = w(s) + `lower_shift`, upper(s) = w(s) + `upper_shift`, value(s) = w(s) +
+/// `value_shift`; `half_width` is the certified error bound (rounding included).
+struct MacqueenShifts {
+  double lower_shift;  ///< γ/(1−γ) min Δ − slack
+  double upper_shift;  ///< γ/(1−γ) max Δ + slack
+  double value_shift;  ///< γ/(1−γ) (min Δ + max Δ)/2
+  double half_width;   ///< γ/(1−γ) sp(Δ)/2 + slack
+  double slack;        ///< the rounding allowance included in `half_width`
+};
+
+/// The MacQueen shifts for discount `gamma` < 1, backup rounding `rho` and global extremes `x`.
+MacqueenShifts macqueen_shifts(double gamma, double rho, const BackupExtremes& x);
+
 }  // namespace mdp

@@ -1,0 +1,614 @@
+#include "mdp/distributed/solver.hpp"
+
+#include <mpi.h>
+#include <petscksp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "mdp/distributed/petsc_check.hpp"
+#include "mdp/distributed/session.hpp"
+#include "mdp/model/error.hpp"
+#include "mdp/solve/bounds.hpp"
+#include "mdp/solve/q_values.hpp"
+#include "mdp/util/stopwatch.hpp"
+
+namespace mdp::distributed {
+
+namespace {
+
+using detail::OwnedKsp;
+using detail::OwnedMat;
+using detail::OwnedVec;
+
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+PetscInt petsc_int(std::int64_t x, const char* what) {
+  if (x > static_cast<std::int64_t>(std::numeric_limits<PetscInt>::max()))
+    throw InvalidArgument(
+        std::string("this PETSc uses 32-bit indices and the model has too many ") + what + " (" +
+        std::to_string(x) + ") on one rank or in all");
+  return static_cast<PetscInt>(x);
+}
+
+// Global reductions of the extremes of one backup: min Δ, max Δ, max |Δ|, max |w| and the
+// observer's stop flag in one MPI_Allreduce (min as the max of the negation).
+BackupExtremes global_extremes(const BackupExtremes& x, bool& stop) {
+  double buf[5] = {-x.lo, x.hi, x.max_abs_delta, x.max_abs_w, stop ? 1.0 : 0.0};
+  MPI_Allreduce(MPI_IN_PLACE, buf, 5, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+  stop = buf[4] > 0.0;
+  return {-buf[0], buf[1], buf[2], buf[3]};
+}
+
+double global_max(double x) {
+  MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+  return x;
+}
+
+std::int64_t global_sum(std::int64_t x) {
+  MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_INT64_T, MPI_SUM, PETSC_COMM_WORLD);
+  return x;
+}
+
+// Gathers each rank's entries on rank 0, in rank order (the global order of states or rows).
+template <class T>
+std::vector<T> gather_to_root(const std::vector<T>& mine, MPI_Datatype type) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  std::vector<T> all;
+  if (rank == 0) {
+    long long total = 0;
+    for (int r = 0; r < size; ++r) {
+      offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
+      total += counts[static_cast<std::size_t>(r)];
+    }
+    all.resize(static_cast<std::size_t>(total));
+  }
+  MPI_Gatherv(mine.data(), n, type, all.data(), counts.data(), offsets.data(), type, 0,
+              PETSC_COMM_WORLD);
+  return all;
+}
+
+template <class T>
+std::vector<T> gather_one(T x, MPI_Datatype type) {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  std::vector<T> all(static_cast<std::size_t>(size));
+  MPI_Allgather(&x, 1, type, all.data(), 1, type, PETSC_COMM_WORLD);
+  return all;
+}
+
+// The model of one rank in PETSc form, and the operations of the solvers on it.
+class Engine {
+ public:
+  explicit Engine(const StateBlock& b) : b_(b) {
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank_);
+    MPI_Comm_size(PETSC_COMM_WORLD, &size_);
+    n_ = b.num_local_states();
+    rows_ = b.num_local_rows();
+    // Expected rewards r(s,a) = Σ P R, summed in row order as Mdp does.
+    r_.resize(static_cast<std::size_t>(rows_));
+    NonzeroIndex longest = 0;
+    double rmax = 0.0;
+    for (RowIndex k = 0; k < rows_; ++k) {
+      double acc = 0.0;
+      for (NonzeroIndex j = b.row_nonzeros[k]; j < b.row_nonzeros[k + 1]; ++j)
+        acc += b.probability[j] * b.reward[j];
+      r_[k] = acc;
+      rmax = std::max(rmax, std::abs(acc));
+      longest = std::max(longest, b.row_nonzeros[k + 1] - b.row_nonzeros[k]);
+    }
+    longest_ = static_cast<NonzeroIndex>(global_max(static_cast<double>(longest)));
+    rmax_ = global_max(rmax);
+    // P as MPIAIJ: local rows = the block's rows, local columns = the block's states.
+    std::vector<PetscInt> ia(static_cast<std::size_t>(rows_) + 1), ja(b.next_state.size());
+    for (std::size_t k = 0; k < ia.size(); ++k) ia[k] = petsc_int(b.row_nonzeros[k], "nonzeros");
+    for (std::size_t j = 0; j < ja.size(); ++j) ja[j] = b.next_state[j];
+    MDP_PETSC(MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, petsc_int(rows_, "rows"), n_,
+                                        petsc_int(b.global_rows, "rows"), b.global_states,
+                                        ia.data(), ja.data(), b.probability.data(), p_.out()));
+    MDP_PETSC(MatCreateVecs(p_, v_.out(), pv_.out()));
+    MDP_PETSC(VecDuplicate(v_, w_.out()));
+    MDP_PETSC(VecDuplicate(v_, u_.out()));
+    MDP_PETSC(VecDuplicate(v_, rpi_.out()));
+    // The successor values this rank receives per backup: the columns of P's off-diagonal part.
+    Mat diag = nullptr, off = nullptr;
+    const PetscInt* colmap = nullptr;
+    PetscInt orows = 0, ocols = 0;
+    if (size_ > 1) {
+      MDP_PETSC(MatMPIAIJGetSeqAIJ(p_, &diag, &off, &colmap));
+      MDP_PETSC(MatGetSize(off, &orows, &ocols));
+    }
+    halo_ = ocols;
+    greedy_.assign(static_cast<std::size_t>(n_), kNoRow);
+  }
+
+  double gamma() const { return b_.discount; }
+  Vec v() const { return v_; }
+  Vec w() const { return w_; }
+  Vec u() const { return u_; }
+  std::int64_t halo() const { return halo_; }
+  const std::vector<RowIndex>& greedy() const { return greedy_; }
+  double seconds_in_bellman = 0.0;
+
+  // w = T v, greedy = the first maximising row (global index) of each state. Returns the
+  // number of states (on this rank) whose greedy row changed.
+  std::int64_t bellman(Vec v, Vec w) {
+    Stopwatch clock;
+    MDP_PETSC(MatMult(p_, v, pv_));
+    const PetscScalar* pv = nullptr;
+    PetscScalar* out = nullptr;
+    MDP_PETSC(VecGetArrayRead(pv_, &pv));
+    MDP_PETSC(VecGetArray(w, &out));
+    const double g = gamma();
+    std::int64_t changes = 0;
+    for (StateIndex i = 0; i < n_; ++i) {
+      const RowIndex lo = b_.state_rows[i], hi = b_.state_rows[i + 1];
+      if (lo == hi) {
+        out[i] = 0.0;
+        continue;
+      }
+      double best = -std::numeric_limits<double>::infinity();
+      RowIndex best_row = lo;
+      for (RowIndex k = lo; k < hi; ++k) {
+        const double q = r_[k] + g * pv[k];
+        if (q > best) {
+          best = q;
+          best_row = k;
+        }
+      }
+      out[i] = best;
+      const RowIndex global = b_.first_row + best_row;
+      if (greedy_[i] != global) {
+        greedy_[i] = global;
+        ++changes;
+      }
+    }
+    MDP_PETSC(VecRestoreArray(w, &out));
+    MDP_PETSC(VecRestoreArrayRead(pv_, &pv));
+    seconds_in_bellman += clock.seconds();
+    return changes;
+  }
+
+  // Q per local row from v: r + γ P v.
+  std::vector<double> q_values(Vec v) {
+    MDP_PETSC(MatMult(p_, v, pv_));
+    const PetscScalar* pv = nullptr;
+    MDP_PETSC(VecGetArrayRead(pv_, &pv));
+    std::vector<double> q(static_cast<std::size_t>(rows_));
+    for (RowIndex k = 0; k < rows_; ++k) q[k] = r_[k] + gamma() * pv[k];
+    MDP_PETSC(VecRestoreArrayRead(pv_, &pv));
+    return q;
+  }
+
+  // The extremes of w − v over this rank's states.
+  BackupExtremes local_extremes(Vec v, Vec w) {
+    const PetscScalar *a = nullptr, *c = nullptr;
+    MDP_PETSC(VecGetArrayRead(v, &a));
+    MDP_PETSC(VecGetArrayRead(w, &c));
+    const BackupExtremes x = backup_extremes(a, c, static_cast<std::size_t>(n_));
+    MDP_PETSC(VecRestoreArrayRead(w, &c));
+    MDP_PETSC(VecRestoreArrayRead(v, &a));
+    return x;
+  }
+
+  // The serial backup_rounding for the backup of a vector whose largest entry is vmax.
+  double rounding(Vec x) {
+    PetscReal vmax = 0.0;
+    MDP_PETSC(VecNorm(x, NORM_INFINITY, &vmax));
+    return backup_rounding_bound(longest_, rmax_, gamma(), vmax);
+  }
+
+  // Builds P_π (and, when `with_identity`, A = I − γP_π) for the policy `rows` (global row per
+  // owned state, kNoRow for terminal states), and r_π.
+  void build_policy(const std::vector<RowIndex>& rows, bool with_identity) {
+    std::vector<PetscInt> ia(static_cast<std::size_t>(n_) + 1, 0), ja, ai(ia.size(), 0), aj;
+    std::vector<PetscScalar> pa, aa;
+    PetscScalar* rpi = nullptr;
+    MDP_PETSC(VecGetArray(rpi_, &rpi));
+    const double g = gamma();
+    for (StateIndex i = 0; i < n_; ++i) {
+      const StateIndex s = b_.first_state + i;
+      const RowIndex k = rows[static_cast<std::size_t>(i)];
+      bool diagonal_done = !with_identity;
+      if (k == kNoRow) {
+        rpi[i] = 0.0;
+      } else {
+        const RowIndex local = k - b_.first_row;
+        rpi[i] = r_[local];
+        for (NonzeroIndex j = b_.row_nonzeros[local]; j < b_.row_nonzeros[local + 1]; ++j) {
+          const StateIndex t = b_.next_state[j];
+          ja.push_back(t);
+          pa.push_back(b_.probability[j]);
+          if (!with_identity) continue;
+          if (!diagonal_done && t > s) {
+            aj.push_back(s);
+            aa.push_back(1.0);
+            diagonal_done = true;
+          }
+          aj.push_back(t);
+          aa.push_back(t == s ? 1.0 - g * b_.probability[j] : -g * b_.probability[j]);
+          if (t == s) diagonal_done = true;
+        }
+      }
+      if (!diagonal_done) {
+        aj.push_back(s);
+        aa.push_back(1.0);
+      }
+      ia[i + 1] = static_cast<PetscInt>(ja.size());
+      ai[i + 1] = static_cast<PetscInt>(aj.size());
+    }
+    MDP_PETSC(VecRestoreArray(rpi_, &rpi));
+    MDP_PETSC(MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, n_, n_, b_.global_states,
+                                        b_.global_states, ia.data(), ja.data(), pa.data(),
+                                        ppi_.out()));
+    if (with_identity)
+      MDP_PETSC(MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, n_, n_, b_.global_states,
+                                          b_.global_states, ai.data(), aj.data(), aa.data(),
+                                          a_.out()));
+  }
+
+  // out = r_π + γ P_π in.
+  void policy_backup(Vec in, Vec out) {
+    MDP_PETSC(MatMult(ppi_, in, out));
+    MDP_PETSC(VecAYPX(out, gamma(), rpi_));
+  }
+
+  Mat system() const { return a_; }
+  Vec rpi() const { return rpi_; }
+
+  // The certified solution of (v, w = T v), as macqueen_certificate fills it.
+  void certify(Vec v, Vec w, double rho, const BackupExtremes& x, std::vector<double>& value,
+               std::vector<double>& lower, std::vector<double>& upper, double& bound) {
+    const MacqueenShifts sh = macqueen_shifts(gamma(), rho, x);
+    const PetscScalar* c = nullptr;
+    (void)v;
+    MDP_PETSC(VecGetArrayRead(w, &c));
+    value.resize(static_cast<std::size_t>(n_));
+    lower.resize(value.size());
+    upper.resize(value.size());
+    for (StateIndex i = 0; i < n_; ++i) {
+      if (b_.state_rows[i] == b_.state_rows[i + 1]) {
+        value[i] = lower[i] = upper[i] = 0.0;
+        continue;
+      }
+      lower[i] = c[i] + sh.lower_shift;
+      upper[i] = c[i] + sh.upper_shift;
+      value[i] = c[i] + sh.value_shift;
+    }
+    MDP_PETSC(VecRestoreArrayRead(w, &c));
+    bound = sh.half_width;
+  }
+
+  // v = c·1 with T v ≥ v (the serial mpi_initial_values), terminal states 0.
+  void initial_values(Vec v) {
+    double worst_best = std::numeric_limits<double>::infinity();
+    for (StateIndex i = 0; i < n_; ++i) {
+      if (b_.state_rows[i] == b_.state_rows[i + 1]) continue;
+      double best = -std::numeric_limits<double>::infinity();
+      for (RowIndex k = b_.state_rows[i]; k < b_.state_rows[i + 1]; ++k)
+        best = std::max(best, r_[k]);
+      worst_best = std::min(worst_best, best);
+    }
+    worst_best = -global_max(-worst_best);
+    double c = 0.0;
+    if (std::isfinite(worst_best) && worst_best < 0.0) c = worst_best / (1.0 - gamma());
+    PetscScalar* a = nullptr;
+    MDP_PETSC(VecGetArray(v, &a));
+    for (StateIndex i = 0; i < n_; ++i) a[i] = b_.state_rows[i] == b_.state_rows[i + 1] ? 0.0 : c;
+    MDP_PETSC(VecRestoreArray(v, &a));
+  }
+
+  // The tie tolerance of optimal_action_tolerance with the global max |v|, and the optimal
+  // rows of each owned state (as optimal_actions selects them), flattened with offsets.
+  double optimal_rows(Vec v, double bound, std::vector<std::int64_t>& counts,
+                      std::vector<RowIndex>& rows, std::vector<double>* q_out) {
+    std::vector<double> local(static_cast<std::size_t>(n_));
+    const PetscScalar* a = nullptr;
+    MDP_PETSC(VecGetArrayRead(v, &a));
+    std::copy(a, a + n_, local.begin());
+    MDP_PETSC(VecRestoreArrayRead(v, &a));
+    // optimal_action_tolerance grows with max |v|: the global one is the max of the local ones.
+    const double tol = global_max(optimal_action_tolerance(local, bound));
+    const std::vector<double> q = q_values(v);
+    counts.assign(static_cast<std::size_t>(n_), 0);
+    rows.clear();
+    for (StateIndex i = 0; i < n_; ++i) {
+      double top = -std::numeric_limits<double>::infinity();
+      for (RowIndex k = b_.state_rows[i]; k < b_.state_rows[i + 1]; ++k) top = std::max(top, q[k]);
+      for (RowIndex k = b_.state_rows[i]; k < b_.state_rows[i + 1]; ++k)
+        if (q[k] >= top - tol) {
+          rows.push_back(b_.first_row + k);
+          ++counts[static_cast<std::size_t>(i)];
+        }
+    }
+    if (q_out) *q_out = q;
+    return tol;
+  }
+
+ private:
+  const StateBlock& b_;
+  int rank_ = 0, size_ = 1;
+  StateIndex n_ = 0;
+  RowIndex rows_ = 0;
+  std::vector<double> r_;
+  NonzeroIndex longest_ = 0;
+  double rmax_ = 0.0;
+  std::int64_t halo_ = 0;
+  OwnedMat p_, ppi_, a_;
+  OwnedVec v_, pv_, w_, u_, rpi_;
+  std::vector<RowIndex> greedy_;
+};
+
+void fill_report(DistributedReport& rep, const StateBlock& b, const Engine& e) {
+  MPI_Comm_size(PETSC_COMM_WORLD, &rep.ranks);
+  rep.first_state = gather_partition(b);
+  rep.nonzeros = gather_one<std::int64_t>(b.num_local_nonzeros(), MPI_INT64_T);
+  rep.halo = gather_one<std::int64_t>(e.halo(), MPI_INT64_T);
+  rep.block_bytes = gather_one<std::int64_t>(static_cast<std::int64_t>(b.bytes()), MPI_INT64_T);
+}
+
+// A Krylov solver for (I − γP_π) v = r_π with the defaults of this backend — BiCGSTAB with
+// Jacobi preconditioning — then whatever -ksp_* / -pc_* options the user gave.
+void make_ksp(OwnedKsp& ksp) {
+  MDP_PETSC(KSPCreate(PETSC_COMM_WORLD, ksp.out()));
+  MDP_PETSC(KSPSetType(ksp, KSPBCGS));
+  PC pc = nullptr;
+  MDP_PETSC(KSPGetPC(ksp, &pc));
+  MDP_PETSC(PCSetType(pc, PCJACOBI));
+  MDP_PETSC(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE));
+  MDP_PETSC(KSPSetFromOptions(ksp));
+}
+
+// One Krylov solve; returns its iterations. A breakdown into NaN is an error; any other
+// failure to converge is left to the outer certificate, which does not depend on it.
+std::int64_t ksp_solve(KSP ksp, Mat a, Vec b, Vec x, double atol, std::int64_t max_it,
+                       double& seconds) {
+  Stopwatch clock;
+  MDP_PETSC(KSPSetOperators(ksp, a, a));
+  MDP_PETSC(KSPSetTolerances(ksp, 1e-14, atol, PETSC_DEFAULT,
+                             static_cast<PetscInt>(std::min<std::int64_t>(max_it, 1 << 30))));
+  MDP_PETSC(KSPSolve(ksp, b, x));
+  KSPConvergedReason reason;
+  MDP_PETSC(KSPGetConvergedReason(ksp, &reason));
+  if (reason == KSP_DIVERGED_NANORINF)
+    throw SolverError("the Krylov solver broke down (values are no longer finite)");
+  PetscInt its = 0;
+  MDP_PETSC(KSPGetIterationNumber(ksp, &its));
+  seconds += clock.seconds();
+  return its;
+}
+
+void ksp_names(KSP ksp, DistributedReport& rep) {
+  KSPType kt = nullptr;
+  PCType pt = nullptr;
+  PC pc = nullptr;
+  MDP_PETSC(KSPGetType(ksp, &kt));
+  MDP_PETSC(KSPGetPC(ksp, &pc));
+  MDP_PETSC(PCGetType(pc, &pt));
+  rep.ksp_type = kt ? kt : "";
+  rep.pc_type = pt ? pt : "";
+}
+
+void require_discounted(double gamma, const char* what) {
+  if (!(gamma < 1.0))
+    throw SolverError(std::string("the petsc backend ") + what +
+                      " needs a discount below 1; this model has discount 1: solve it with the "
+                      "serial stochastic-shortest-path solver (--backend serial)");
+}
+
+}  // namespace
+
+DistributedSolution solve(const StateBlock& block, const DistributedOptions& options) {
+  const SolveMethod method = options.method;
+  if (method != SolveMethod::value_iteration && method != SolveMethod::modified_policy_iteration &&
+      method != SolveMethod::policy_iteration)
+    throw InvalidArgument("the petsc backend runs vi, mpi and pi; '" + to_string(method) +
+                          "' is serial only (--backend serial)");
+  require_discounted(block.discount, "solver");
+  const SolveOptions& so = options.solve;
+  if (!(so.epsilon > 0.0)) throw InvalidArgument("epsilon must be positive");
+  if (so.mpi_sweeps < 0)
+    throw InvalidArgument("the number of partial-evaluation sweeps must be non-negative");
+
+  Stopwatch clock;
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  std::unique_ptr<Engine> engine;
+  collective([&] { engine = std::make_unique<Engine>(block); });
+  Engine& e = *engine;
+  DistributedSolution out;
+  Solution& sol = out.solution;
+  sol.method = method;
+  DistributedReport& rep = out.report;
+  const double gamma = e.gamma();
+  const double c = gamma / (1.0 - gamma);
+  Vec v = e.v(), w = e.w(), u = e.u();
+  OwnedKsp ksp;
+  if (method == SolveMethod::value_iteration) {
+    MDP_PETSC(VecSet(v, 0.0));
+  } else {
+    e.initial_values(v);
+  }
+  if (method == SolveMethod::policy_iteration) {
+    make_ksp(ksp);
+    ksp_names(ksp, rep);
+  }
+  const double vi_threshold = so.epsilon * (1.0 - gamma) / gamma;
+  std::vector<double> value, lower, upper;
+  for (std::int64_t n = 1;; ++n) {
+    const std::int64_t changes = global_sum(e.bellman(v, w));
+    ++rep.bellman_sweeps;
+    bool stop = false;
+    const BackupExtremes x0 = e.local_extremes(v, w);
+    IterationRecord rec;
+    rec.iteration = n;
+    rec.policy_changes = changes;
+    // The observer runs on rank 0; its verdict reaches every rank with the extremes.
+    BackupExtremes x = global_extremes(x0, stop);
+    rec.span = x.hi - x.lo;
+    rec.max_change = std::max(std::abs(x.lo), std::abs(x.hi));
+    rec.bound = c * rec.span / 2.0;
+    rec.seconds = clock.seconds();
+    if (rank == 0 && so.observer && !so.observer(rec)) stop = true;
+    {
+      double flag = stop ? 1.0 : 0.0;
+      flag = global_max(flag);
+      stop = flag > 0.0;
+    }
+    if (!std::isfinite(rec.span))
+      throw SolverError(to_string(method) + " diverged at iteration " + std::to_string(n) +
+                        " (values are no longer finite)");
+    const bool done = method == SolveMethod::value_iteration ? rec.span < vi_threshold
+                                                             : c * rec.span < so.epsilon;
+    if (done || stop || n >= so.max_iterations) {
+      // As the serial solvers: the backup w = T v certifies; the rounding allowance is that of
+      // backing up a vector as large as w.
+      double bound = 0.0;
+      e.certify(v, w, e.rounding(w), x, value, lower, upper, bound);
+      rec.bound = bound;
+      if (so.record_trace) sol.trace.push_back(rec);
+      sol.error_bound = bound;
+      if (done && bound > so.epsilon)
+        throw SolverError("epsilon " + short_number(so.epsilon) +
+                          " is below what double precision can certify for this model (about " +
+                          short_number(bound) + "); use a larger epsilon");
+      if (!done && !stop)
+        throw SolverError(to_string(method) + " reached the iteration cap (" + std::to_string(n) +
+                              " iterations) with error bound " + short_number(bound) +
+                              ", above epsilon " + short_number(so.epsilon) +
+                              "; raise max_iterations or epsilon",
+                          {OptionField::max_iterations, OptionField::epsilon});
+      sol.iterations = n;
+      sol.partial = stop && !done;
+      break;
+    }
+    if (so.record_trace) sol.trace.push_back(rec);
+    if (method == SolveMethod::value_iteration) {
+      std::swap(v, w);
+    } else if (method == SolveMethod::modified_policy_iteration) {
+      if (changes > 0 || n == 1) collective([&] { e.build_policy(e.greedy(), false); });
+      // Partial evaluation v_{n+1} = T_π^m w, rotating the three vectors v, w, u.
+      Vec a = w, b = u;
+      for (int k = 0; k < so.mpi_sweeps; ++k) {
+        e.policy_backup(a, b);
+        std::swap(a, b);
+        ++rep.policy_sweeps;
+      }
+      Vec old_v = v;
+      v = a;
+      w = old_v;
+      u = b;
+    } else {
+      if (changes > 0 || n == 1) collective([&] { e.build_policy(e.greedy(), true); });
+      // Solve (I − γP_π) v = r_π from w = T_π v, to a residual below α ‖Tv − v‖∞.
+      MDP_PETSC(VecCopy(w, v));
+      rep.ksp_iterations += ksp_solve(ksp, e.system(), e.rpi(), v, options.alpha * rec.max_change,
+                                      100000, rep.seconds_in_ksp);
+    }
+  }
+  out.optimal_tolerance = 0.0;
+  std::vector<std::int64_t> counts;
+  std::vector<RowIndex> rows;
+  std::vector<double> q;
+  // The optimal-action sets and Q come from the returned values, as in the serial reports.
+  OwnedVec mid;
+  MDP_PETSC(VecDuplicate(v, mid.out()));
+  {
+    PetscScalar* a = nullptr;
+    MDP_PETSC(VecGetArray(mid, &a));
+    std::copy(value.begin(), value.end(), a);
+    MDP_PETSC(VecRestoreArray(mid, &a));
+  }
+  out.optimal_tolerance =
+      e.optimal_rows(mid, sol.error_bound, counts, rows, so.compute_q ? &q : nullptr);
+  rep.seconds_in_bellman = e.seconds_in_bellman;
+  fill_report(rep, block, e);
+  // Gather on rank 0.
+  sol.value = gather_to_root(value, MPI_DOUBLE);
+  sol.lower = gather_to_root(lower, MPI_DOUBLE);
+  sol.upper = gather_to_root(upper, MPI_DOUBLE);
+  const std::vector<RowIndex> policy = gather_to_root(e.greedy(), MPI_INT64_T);
+  const std::vector<std::int64_t> all_counts = gather_to_root(counts, MPI_INT64_T);
+  const std::vector<RowIndex> all_rows = gather_to_root(rows, MPI_INT64_T);
+  if (so.compute_q) sol.q = gather_to_root(q, MPI_DOUBLE);
+  if (rank == 0) {
+    sol.policy = Policy(policy.begin(), policy.end());
+    out.optimal.resize(all_counts.size());
+    std::size_t at = 0;
+    for (std::size_t s = 0; s < all_counts.size(); ++s)
+      for (std::int64_t i = 0; i < all_counts[s]; ++i) out.optimal[s].push_back(all_rows[at++]);
+  }
+  sol.seconds = clock.seconds();
+  return out;
+}
+
+DistributedEvaluation evaluate(const StateBlock& block, const std::vector<RowIndex>& policy_rows,
+                               double tolerance, std::int64_t max_iterations) {
+  require_discounted(block.discount, "evaluation");
+  if (!(tolerance > 0.0)) throw InvalidArgument("the tolerance must be positive");
+  if (policy_rows.size() != static_cast<std::size_t>(block.num_local_states()))
+    throw InvalidArgument("the policy has the wrong number of states for this block");
+  for (StateIndex i = 0; i < block.num_local_states(); ++i) {
+    const RowIndex k = policy_rows[static_cast<std::size_t>(i)];
+    const RowIndex lo = block.first_row + block.state_rows[i],
+                   hi = block.first_row + block.state_rows[i + 1];
+    if (lo == hi ? k != kNoRow : (k < lo || k >= hi))
+      throw InvalidArgument("the policy's row for state " + std::to_string(block.first_state + i) +
+                            " is not one of its rows");
+  }
+  Stopwatch clock;
+  std::unique_ptr<Engine> engine;
+  collective([&] {
+    engine = std::make_unique<Engine>(block);
+    engine->build_policy(policy_rows, true);
+  });
+  Engine& e = *engine;
+  DistributedEvaluation out;
+  OwnedKsp ksp;
+  make_ksp(ksp);
+  ksp_names(ksp, out.report);
+  Vec v = e.v(), w = e.w();
+  MDP_PETSC(VecSet(v, 0.0));
+  const double gamma = e.gamma();
+  // Start from the accuracy the bound needs in exact arithmetic, (1−γ)·tolerance, and tighten
+  // tenfold while rounding or a loose Krylov stop leaves the bound above the tolerance.
+  double atol = tolerance * (1.0 - gamma) / 4.0;
+  std::vector<double> value, lower, upper;
+  double bound = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    out.iterations +=
+        ksp_solve(ksp, e.system(), e.rpi(), v, atol, max_iterations, out.report.seconds_in_ksp);
+    e.policy_backup(v, w);
+    bool stop = false;
+    const BackupExtremes x = global_extremes(e.local_extremes(v, w), stop);
+    out.residual = std::max(std::abs(x.lo), std::abs(x.hi));
+    e.certify(v, w, e.rounding(w), x, value, lower, upper, bound);
+    if (bound <= tolerance) break;
+    atol /= 10.0;
+  }
+  if (!(bound <= tolerance))
+    throw SolverError("the petsc evaluation reached error bound " + short_number(bound) +
+                          ", above the tolerance " + short_number(tolerance) +
+                          "; raise the tolerance or max_iterations",
+                      {OptionField::max_iterations});
+  out.error_bound = bound;
+  fill_report(out.report, block, e);
+  out.value = gather_to_root(value, MPI_DOUBLE);
+  out.seconds = clock.seconds();
+  return out;
+}
+
+}  // namespace mdp::distributed

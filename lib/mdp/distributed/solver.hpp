@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// The certified solvers of lib/mdp/solve on PETSc over MPI: value iteration (Jacobi), modified
+/// policy iteration and inexact policy iteration with a Krylov solver, and the evaluation of a
+/// deterministic policy.
+///
+/// Layout: P is a PETSc MPIAIJ matrix whose rows are the state–action rows and whose columns
+/// are the states; rank r owns the rows of its block of states (block.hpp) and the entries of
+/// the value vectors of those states. A Bellman backup is one MatMult (the halo exchange of the
+/// successor values happens inside it) and a local maximum over each state's rows. The bounds
+/// are the serial ones (solve/bounds.hpp): each rank forms the extremes of its block, a global
+/// max/min reduction combines them, and `macqueen_shifts` turns them into the certified interval.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mdp/distributed/block.hpp"
+#include "mdp/solve/solution.hpp"
+
+namespace mdp::distributed {
+
+/// How the distributed solver runs.
+struct DistributedOptions {
+  /// vi, mpi or pi (the others have no distributed version: `InvalidArgument`).
+  SolveMethod method = SolveMethod::value_iteration;
+  /// epsilon, max_iterations, mpi_sweeps, record_trace, observer (called on rank 0 only; its
+  /// `false` stops every rank) and compute_q, as in the serial solvers.
+  SolveOptions solve;
+  /// Inexact policy iteration: the Krylov solve of (I − γP_π)v = r_π stops when its residual
+  /// norm is below `alpha` × ‖Tv − v‖∞ of the outer iteration, so the inner accuracy tightens
+  /// as the outer iterations converge (the forcing term of inexact Newton methods).
+  double alpha = 1e-4;
+};
+
+/// What the distributed run did, beyond the serial `Solution`.
+struct DistributedReport {
+  int ranks = 1;                          ///< MPI ranks
+  std::int64_t ksp_iterations = 0;        ///< Krylov iterations in all (pi)
+  std::int64_t policy_sweeps = 0;         ///< partial-evaluation sweeps in all (mpi)
+  std::int64_t bellman_sweeps = 0;        ///< Bellman backups in all
+  std::string ksp_type;                   ///< the Krylov method used (pi), e.g. "bcgs"
+  std::string pc_type;                    ///< the preconditioner used (pi), e.g. "jacobi"
+  double seconds_in_bellman = 0.0;        ///< wall time in Bellman backups (rank 0)
+  double seconds_in_ksp = 0.0;            ///< wall time in KSPSolve (rank 0)
+  std::vector<StateIndex> first_state;    ///< the partition: first state per rank, then S
+  std::vector<NonzeroIndex> nonzeros;     ///< nonzeros owned per rank
+  std::vector<std::int64_t> halo;         ///< successor values received per backup, per rank
+  std::vector<std::int64_t> block_bytes;  ///< bytes of each rank's model block
+};
+
+/// A distributed solution, gathered on rank 0.
+struct DistributedSolution {
+  /// On rank 0: value, lower, upper, policy (global row indices), error_bound, iterations,
+  /// seconds, partial, trace and (if asked) q, for the whole model. Empty vectors elsewhere;
+  /// error_bound, iterations and partial are known on every rank.
+  Solution solution;
+  /// On rank 0: the rows within `optimal_tolerance` of the best Q in each state, in row order,
+  /// computed as `optimal_actions` does (q_values.hpp), from the distributed Q.
+  std::vector<std::vector<RowIndex>> optimal;
+  /// The tie tolerance `optimal_action_tolerance` gives for the solution (global max |v|).
+  double optimal_tolerance = 0.0;
+  DistributedReport report;  ///< what the run did
+};
+
+/// Solves the model whose block this rank holds (collective over all ranks). Requires γ < 1:
+/// `SolverError` names the serial stochastic-shortest-path solver otherwise. Throws as the
+/// serial solvers do (iteration cap, an epsilon below what double precision can certify).
+DistributedSolution solve(const StateBlock& block, const DistributedOptions& options);
+
+/// The value of a deterministic policy, gathered on rank 0 (on the other ranks, `value` is
+/// empty).
+struct DistributedEvaluation {
+  std::vector<double> value;    ///< v_π per state (midpoint of the certified interval)
+  double error_bound = 0.0;     ///< certified max_s |value(s) − v_π(s)|
+  double residual = 0.0;        ///< max_s |(T_π v − v)(s)| of the Krylov solution v
+  std::int64_t iterations = 0;  ///< Krylov iterations in all
+  double seconds = 0.0;         ///< wall time
+  DistributedReport report;     ///< what the run did
+};
+
+/// Evaluates the policy that takes row `policy_rows[i]` (a global row index, or kNoRow for a
+/// terminal state) in owned state i: a Krylov solve of (I − γP_π)v = r_π, certified by the
+/// MacQueen bounds of the single-policy operator T_π (bounds.hpp), re-solved more tightly
+/// until the bound is at most `tolerance` (at most `max_iterations` Krylov iterations per
+/// solve). Collective. Requires γ < 1.
+DistributedEvaluation evaluate(const StateBlock& block, const std::vector<RowIndex>& policy_rows,
+                               double tolerance, std::int64_t max_iterations);
+
+}  // namespace mdp::distributed
