@@ -50,6 +50,9 @@ target_link_libraries(mdplab_lab_tests PRIVATE mdplab::lab mdplab_options Catch2
 target_precompile_headers(mdplab_lab_tests PRIVATE <catch2/catch.hpp> <string> <vector>)
 catch_discover_tests(mdplab_lab_tests TEST_PREFIX "lab: ")
 add_subdirectory(layers)
+if(MDPLAB_HAVE_PETSC)
+  add_subdirectory(distributed)
+endif()
 
 # The CMake package: install into a scratch prefix, build tests/package/ against it, run it.
 # Not in the sanitizer build: it checks the install and the package config, no sanitized code

@@ -1,0 +1,284 @@
+// The distributed solvers against the serial ones, run under mpiexec on 1, 2 and 3 ranks
+// (tests/distributed/CMakeLists.txt). Every rank runs every test case in the same order, since
+// the solvers are collective; assertions are CHECKs (never REQUIRE), so that a failure on one
+// rank cannot leave the others waiting in a collective call. Rank 0 holds the gathered result
+// and does the comparisons; the other ranks' output is discarded.
+//
+// The references are independent of the distributed code: the serial solvers of lib/mdp/solve
+// (policy iteration with an exact linear solve for the values), and closed forms for the
+// two-state cycle and the single state.
+//
+// The properties, for every state s:
+//  * |v_dist(s) − v_serial(s)| ≤ e_dist + e_serial (both are within their bound of V*);
+//  * where the serial Q-gap g(s) = Q(s, a*) − max_{a≠a*} Q(s, a) exceeds 2(e_dist + e_serial),
+//    both policies take a*: a policy π with V* − v_π ≤ δ cannot take an action whose Q* is
+//    more than δ below the best (v_π(s) = Q^π(s, a) ≤ Q*(s, a)), the greedy policies of both
+//    solvers have δ ≤ 2e (bounds.hpp), and the computed gap is within 2γ e_serial of Q*'s.
+
+#define CATCH_CONFIG_RUNNER
+#include <catch2/catch.hpp>
+#include <iostream>
+#include <streambuf>
+
+#include "mdp/distributed/block.hpp"
+#include "mdp/distributed/session.hpp"
+#include "mdp/distributed/solver.hpp"
+#include "mdp/model/builder.hpp"
+#include "mdp/problems/random_mdp.hpp"
+#include "mdp/solve/policy_evaluation.hpp"
+#include "mdp/solve/q_values.hpp"
+#include "mdp/solve/solver.hpp"
+#include "mdp/util/random.hpp"
+
+namespace dist = mdp::distributed;
+
+namespace {
+
+int world_rank = 0;
+int world_size = 1;
+
+mdp::Solution serial_reference(const mdp::Mdp& m) {
+  mdp::SolveOptions so;
+  so.epsilon = 1e-9;
+  so.record_trace = false;
+  return mdp::solve(m, mdp::SolveMethod::policy_iteration, so);
+}
+
+dist::DistributedSolution solve_distributed(const mdp::Mdp& m, mdp::SolveMethod method,
+                                            double epsilon) {
+  const dist::StateBlock block = dist::scatter_model(world_rank == 0 ? &m : nullptr);
+  dist::DistributedOptions o;
+  o.method = method;
+  o.solve.epsilon = epsilon;
+  o.solve.record_trace = false;
+  return dist::solve(block, o);
+}
+
+// The two properties of the header comment, checked on rank 0.
+void check_against_serial(const mdp::Mdp& m, const mdp::Solution& ref,
+                          const dist::DistributedSolution& ds) {
+  if (world_rank != 0) return;
+  const mdp::Solution& sol = ds.solution;
+  CHECK(sol.value.size() == static_cast<std::size_t>(m.num_states()));
+  CHECK(sol.policy.size() == static_cast<std::size_t>(m.num_states()));
+  if (sol.value.size() != static_cast<std::size_t>(m.num_states())) return;
+  const double both = ref.error_bound + sol.error_bound;
+  const auto q = mdp::q_values(m, ref.value);
+  int within = 0, gaps = 0, agree = 0;
+  for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
+    const double diff = std::abs(sol.value[s] - ref.value[s]);
+    if (diff <= both)
+      ++within;
+    else
+      INFO("state " << s << ": |" << sol.value[s] << " - " << ref.value[s] << "| = " << diff
+                    << " > " << both);
+    CHECK(sol.lower[s] <= sol.value[s]);
+    CHECK(sol.value[s] <= sol.upper[s]);
+    if (m.is_terminal(s)) {
+      CHECK(sol.policy[s] == mdp::kNoRow);
+      continue;
+    }
+    CHECK(sol.policy[s] >= m.row_begin(s));
+    CHECK(sol.policy[s] < m.row_end(s));
+    mdp::RowIndex best = m.row_begin(s);
+    for (mdp::RowIndex k = m.row_begin(s); k < m.row_end(s); ++k)
+      if (q[k] > q[best]) best = k;
+    double second = -std::numeric_limits<double>::infinity();
+    for (mdp::RowIndex k = m.row_begin(s); k < m.row_end(s); ++k)
+      if (k != best) second = std::max(second, q[k]);
+    if (q[best] - second > 2.0 * both) {
+      ++gaps;
+      if (sol.policy[s] == best && ref.policy[s] == best) ++agree;
+    }
+    // The optimal-action sets contain every action the serial reference calls optimal.
+    if (ds.optimal.size() == static_cast<std::size_t>(m.num_states()))
+      CHECK(std::find(ds.optimal[s].begin(), ds.optimal[s].end(), best) != ds.optimal[s].end());
+  }
+  CHECK(within == m.num_states());
+  CHECK(agree == gaps);
+}
+
+// A random model with 1 to 3 actions per state (a random subset of 4 names) and some terminal
+// states: per-state action sets as the serial model allows them.
+mdp::Mdp ragged_model(double gamma) {
+  mdp::MdpBuilder b;
+  const mdp::StateIndex S = 40;
+  b.add_states(S);
+  for (int a = 0; a < 4; ++a) b.add_action("a" + std::to_string(a));
+  mdp::Rng rng(7, 0);
+  for (mdp::StateIndex s = 0; s < S; ++s) {
+    if (s % 7 == 3) {
+      b.set_terminal(s);
+      continue;
+    }
+    const int first = static_cast<int>(rng.uniform() * 4), count = 1 + s % 3;
+    for (int i = 0; i < count; ++i) {
+      const int a = (first + i) % 4;
+      // Three successors (distinct), one of them far away so that blocks exchange values.
+      const mdp::StateIndex t[3] = {static_cast<mdp::StateIndex>((s + 1 + a) % S),
+                                    static_cast<mdp::StateIndex>((s + S / 2 + a) % S),
+                                    static_cast<mdp::StateIndex>((s * 7 + 3 + a) % S)};
+      double w[3] = {0.2 + rng.uniform(), 0.2 + rng.uniform(), 0.2 + rng.uniform()};
+      if (t[2] == t[0] || t[2] == t[1]) w[2] = 0.0;
+      if (t[1] == t[0]) w[1] = 0.0;
+      const double total = w[0] + w[1] + w[2];
+      for (int j = 0; j < 3; ++j)
+        if (w[j] > 0.0) b.add_transition(s, a, t[j], w[j] / total, rng.uniform() - 0.3);
+    }
+  }
+  b.set_discount(gamma);
+  return b.build();
+}
+
+// Two states, one action each, each leading to the other: with two ranks every successor of a
+// rank's state lives on the other rank. V(0) = (r0 + γ r1)/(1 − γ²).
+mdp::Mdp two_state_cycle(double gamma) {
+  mdp::MdpBuilder b;
+  b.add_states(2);
+  const auto go = b.add_action("go");
+  b.add_transition(0, go, 1, 1.0, 1.0);
+  b.add_transition(1, go, 0, 1.0, 3.0);
+  b.set_discount(gamma);
+  return b.build();
+}
+
+const mdp::SolveMethod kMethods[] = {mdp::SolveMethod::value_iteration,
+                                     mdp::SolveMethod::modified_policy_iteration,
+                                     mdp::SolveMethod::policy_iteration};
+
+}  // namespace
+
+TEST_CASE("distributed: random models at discount 0.99 and 0.999, every method") {
+  for (const double gamma : {0.99, 0.999}) {
+    mdp::problems::RandomMdpParams p;
+    p.states = 150;
+    p.actions = 3;
+    p.branching = 5;
+    p.seed = 11;
+    p.gamma = gamma;
+    const mdp::Mdp m = mdp::problems::random_mdp(p);
+    const mdp::Solution ref = serial_reference(m);
+    for (const auto method : kMethods) {
+      INFO("gamma " << gamma << ", method " << mdp::to_string(method));
+      const auto ds = solve_distributed(m, method, 1e-6);
+      CHECK(ds.solution.error_bound <= 1e-6);
+      check_against_serial(m, ref, ds);
+    }
+  }
+}
+
+TEST_CASE("distributed: per-state action sets and terminal states") {
+  const mdp::Mdp m = ragged_model(0.95);
+  REQUIRE(m.num_terminal_states() > 0);  // the same on every rank: no hang
+  const mdp::Solution ref = serial_reference(m);
+  for (const auto method : kMethods) {
+    INFO("method " << mdp::to_string(method));
+    const auto ds = solve_distributed(m, method, 1e-7);
+    check_against_serial(m, ref, ds);
+    if (world_rank == 0 && ds.solution.value.size() == 40) {
+      for (mdp::StateIndex s = 3; s < 40; s += 7) CHECK(ds.solution.value[s] == 0.0);
+    }
+  }
+}
+
+TEST_CASE("distributed: a two-state cycle whose successors live on the other rank") {
+  const double gamma = 0.9;
+  const mdp::Mdp m = two_state_cycle(gamma);
+  const double v0 = (1.0 + gamma * 3.0) / (1.0 - gamma * gamma),
+               v1 = (3.0 + gamma * 1.0) / (1.0 - gamma * gamma);
+  const mdp::Solution ref = serial_reference(m);
+  for (const auto method : kMethods) {
+    INFO("method " << mdp::to_string(method));
+    const auto ds = solve_distributed(m, method, 1e-8);
+    check_against_serial(m, ref, ds);
+    if (world_rank == 0 && ds.solution.value.size() == 2) {
+      CHECK(std::abs(ds.solution.value[0] - v0) <= ds.solution.error_bound);
+      CHECK(std::abs(ds.solution.value[1] - v1) <= ds.solution.error_bound);
+      CHECK(ds.report.first_state == (world_size == 1 ? std::vector<mdp::StateIndex>{0, 2}
+                                      : world_size == 2
+                                          ? std::vector<mdp::StateIndex>{0, 1, 2}
+                                          : std::vector<mdp::StateIndex>{0, 1, 2, 2}));
+      // With two ranks or more each state is alone on its rank: every successor is remote.
+      if (world_size >= 2) {
+        CHECK(ds.report.halo[0] == 1);
+        CHECK(ds.report.halo[1] == 1);
+      }
+    }
+  }
+}
+
+TEST_CASE("distributed: more ranks than states") {
+  mdp::MdpBuilder b;
+  b.add_states(1);
+  const auto a = b.add_action("loop");
+  const auto c = b.add_action("worse");
+  b.add_transition(0, a, 0, 1.0, 2.0);
+  b.add_transition(0, c, 0, 1.0, 1.0);
+  b.set_discount(0.8);
+  const mdp::Mdp m = b.build();
+  const mdp::Solution ref = serial_reference(m);
+  for (const auto method : kMethods) {
+    INFO("method " << mdp::to_string(method));
+    const auto ds = solve_distributed(m, method, 1e-9);
+    check_against_serial(m, ref, ds);
+    if (world_rank == 0 && ds.solution.value.size() == 1) {
+      CHECK(std::abs(ds.solution.value[0] - 10.0) <= ds.solution.error_bound + 1e-12);
+      CHECK(ds.report.first_state.size() == static_cast<std::size_t>(world_size) + 1);
+    }
+  }
+}
+
+TEST_CASE("distributed: policy evaluation agrees with the serial evaluation") {
+  mdp::problems::RandomMdpParams p;
+  p.states = 200;
+  p.actions = 2;
+  p.branching = 4;
+  p.seed = 5;
+  p.gamma = 0.99;
+  const mdp::Mdp m = mdp::problems::random_mdp(p);
+  mdp::Policy policy(static_cast<std::size_t>(m.num_states()));
+  for (mdp::StateIndex s = 0; s < m.num_states(); ++s) policy[s] = m.row_begin(s) + s % 2;
+  const mdp::Evaluation ref = mdp::evaluate_policy(m, policy);
+  const dist::StateBlock block = dist::scatter_model(world_rank == 0 ? &m : nullptr);
+  const auto rows = dist::scatter_policy(block, world_rank == 0 ? &policy : nullptr);
+  const auto de = dist::evaluate(block, rows, 1e-9, 10000);
+  CHECK(de.error_bound <= 1e-9);
+  if (world_rank == 0) {
+    CHECK(de.value.size() == ref.value.size());
+    if (de.value.size() == ref.value.size())
+      for (std::size_t s = 0; s < ref.value.size(); ++s)
+        CHECK(std::abs(de.value[s] - ref.value[s]) <= de.error_bound + ref.error_bound);
+  }
+}
+
+TEST_CASE("distributed: blocks balanced by nonzeros") {
+  // Weights 1+nz: 10 states of 9 nonzeros then 10 of 0 → total 110; two parts split at 55,
+  // which the first five and a half heavy states reach: the second block starts at state 6.
+  std::vector<mdp::NonzeroIndex> nz(20, 0);
+  for (int s = 0; s < 10; ++s) nz[s] = 9;
+  const auto first = dist::balance_by_nonzeros(nz, 2);
+  CHECK(first == std::vector<mdp::StateIndex>{0, 6, 20});
+  const auto many = dist::balance_by_nonzeros(std::vector<mdp::NonzeroIndex>{3}, 3);
+  CHECK(many.front() == 0);
+  CHECK(many.back() == 1);
+  // Every rank but one is empty, and the blocks still cover the single state.
+  int nonempty = 0;
+  for (std::size_t r = 0; r + 1 < many.size(); ++r) nonempty += many[r + 1] > many[r] ? 1 : 0;
+  CHECK(nonempty == 1);
+}
+
+int main(int argc, char** argv) {
+  dist::Session session({});
+  world_rank = session.rank();
+  world_size = session.size();
+  static struct : std::streambuf {
+    int overflow(int c) override { return c; }
+  } discard;
+  if (world_rank != 0) {
+    std::cout.rdbuf(&discard);
+    std::cerr.rdbuf(&discard);
+  }
+  const int failed = Catch::Session().run(argc, argv);
+  // Every rank's verdict counts: mpiexec fails when any rank fails.
+  return failed == 0 ? 0 : 1;
+}
