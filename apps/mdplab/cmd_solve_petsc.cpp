@@ -12,8 +12,11 @@
 
 #include "backend.hpp"
 #include "mdp/distributed/block.hpp"
+#include "mdp/distributed/mdpb_parallel.hpp"
 #include "mdp/distributed/session.hpp"
 #include "mdp/distributed/solver.hpp"
+#include "mdp/io/mdpb.hpp"
+#include "mdp/lab/json_number.hpp"
 #include "mdp/lab/render.hpp"
 #include "mdp/lab/solution_report.hpp"
 #include "mdp/model/error.hpp"
@@ -29,6 +32,7 @@ nlohmann::json report_json(const mdp::distributed::DistributedReport& r) {
   j["nonzeros_per_rank"] = r.nonzeros;
   j["halo_per_rank"] = r.halo;
   j["block_bytes_per_rank"] = r.block_bytes;
+  j["peak_rss_bytes_per_rank"] = r.peak_rss_bytes;
   j["bellman_sweeps"] = r.bellman_sweeps;
   j["policy_sweeps"] = r.policy_sweeps;
   j["ksp_iterations"] = r.ksp_iterations;
@@ -66,6 +70,72 @@ void note_unused(const mdp::distributed::Session& session) {
               << " was not used (-ksp_* and -pc_* options apply to --method pi and to evaluate)\n";
 }
 
+// The JSON of `solve` when no rank holds the whole model (a binary file read in parallel):
+// the same keys, from what the distributed solver gathered.
+nlohmann::json blockwise_json(const std::string& source, const mdp::distributed::StateBlock& b,
+                              const mdp::distributed::DistributedSolution& ds, bool with_trace) {
+  const mdp::Solution& sol = ds.solution;
+  const bool cost = b.sense == mdp::Sense::cost;
+  const auto user = [cost](double v) { return cost ? -v : v; };
+  nlohmann::json j;
+  j["model"] = source;
+  j["states"] = ds.state_names;
+  j["actions"] = b.action_names;
+  j["discount"] = b.discount;
+  j["sense"] = cost ? "cost" : "reward";
+  j["pomdp"] = false;
+  j["notes"] = nlohmann::json::array();
+  j["method"] = mdp::to_string(sol.method);
+  nlohmann::json value = nlohmann::json::array(), lower = nlohmann::json::array(),
+                 upper = nlohmann::json::array(), policy = nlohmann::json::array(),
+                 best = nlohmann::json::array();
+  for (std::size_t s = 0; s < sol.value.size(); ++s) {
+    value.push_back(user(sol.value[s]));
+    lower.push_back(finite_or_null(cost ? -sol.upper[s] : sol.lower[s]));
+    upper.push_back(finite_or_null(cost ? -sol.lower[s] : sol.upper[s]));
+    const int a = ds.policy_actions[s];
+    policy.push_back(a < 0 ? nlohmann::json(nullptr) : nlohmann::json(b.action_names[a]));
+    nlohmann::json names = nlohmann::json::array();
+    for (const int o : ds.optimal_actions[s]) names.push_back(b.action_names[o]);
+    best.push_back(names);
+  }
+  j["value"] = value;
+  j["lower"] = lower;
+  j["upper"] = upper;
+  j["policy"] = policy;
+  j["optimal_actions"] = best;
+  j["optimal_actions_tolerance"] = ds.optimal_tolerance;
+  j["iterations"] = sol.iterations;
+  j["polish_steps"] = 0;
+  j["seconds"] = sol.seconds;
+  j["error_bound"] = finite_or_null(sol.error_bound);
+  j["partial"] = sol.partial;
+  if (with_trace) j["trace"] = trace_json(sol.trace);
+  return j;
+}
+
+std::string blockwise_text(const std::string& source, const mdp::distributed::StateBlock& b,
+                           const mdp::distributed::DistributedSolution& ds) {
+  const mdp::Solution& sol = ds.solution;
+  const bool cost = b.sense == mdp::Sense::cost;
+  std::string o = fmt::format("model   {}\n", source);
+  o += fmt::format(
+      "        {} states, {} actions, {} state-action rows, {} nonzeros, discount {}, {}\n",
+      b.global_states, b.action_names.size(), b.global_rows, b.global_nonzeros, num(b.discount, 10),
+      cost ? "costs (minimised)" : "rewards");
+  o += fmt::format(
+      "method  {}: {} iterations in {:.3g} s; every value is within {} of the optimum{}\n\n",
+      mdp::to_string(sol.method), sol.iterations, sol.seconds, num(sol.error_bound, 3),
+      sol.partial ? " (PARTIAL: interrupted)" : "");
+  std::vector<std::vector<std::string>> rows{{"state", cost ? "cost" : "value", "action"}};
+  for (std::size_t s = 0; s < sol.value.size(); ++s) {
+    const int a = ds.policy_actions[s];
+    rows.push_back({ds.state_names[s], num(cost ? -sol.value[s] : sol.value[s], 8),
+                    a < 0 ? "(terminal)" : b.action_names[a]});
+  }
+  return o + table(rows);
+}
+
 }  // namespace
 
 void run_solve_petsc(const PetscSolveRequest& req) {
@@ -74,11 +144,20 @@ void run_solve_petsc(const PetscSolveRequest& req) {
   dist::Session session(petsc_options());
   const bool root = session.rank() == 0;
   std::optional<LoadedModel> lm;
-  dist::collective([&] {
-    if (root) lm.emplace(load_model(req.model));
-  });
-  if (root && req.format == Format::text) print_notes(*lm);
-  const dist::StateBlock block = dist::scatter_model(root ? &lm->mdp : nullptr);
+  // A binary model is read in parallel, each rank its own rows; anything else is read or built
+  // on rank 0 and scattered.
+  const bool blockwise = !req.model.file.empty() && mdp::is_mdpb_path(req.model.file);
+  dist::StateBlock block;
+  if (blockwise) {
+    block = dist::read_mdpb_block(req.model.file);
+    if (req.model.discount) block.discount = *req.model.discount;
+  } else {
+    dist::collective([&] {
+      if (root) lm.emplace(load_model(req.model));
+    });
+    if (root && req.format == Format::text) print_notes(*lm);
+    block = dist::scatter_model(root ? &lm->mdp : nullptr);
+  }
   dist::DistributedOptions opts;
   opts.method = mdp::parse_solve_method(req.method);
   opts.solve = req.options;
@@ -92,7 +171,17 @@ void run_solve_petsc(const PetscSolveRequest& req) {
     };
   dist::DistributedSolution ds = dist::solve(block, opts);
   progress.clear();
-  if (root) {
+  if (root && blockwise) {
+    if (req.format == Format::json) {
+      nlohmann::json j = blockwise_json(req.model.file, block, ds, req.trace);
+      j["backend"] = "petsc";
+      j["distributed"] = report_json(ds.report);
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << blockwise_text(req.model.file, block, ds) << report_text(ds.report);
+    }
+    note_unused(session);
+  } else if (root) {
     const mdp::Solution& sol = ds.solution;
     if (req.format == Format::json) {
       nlohmann::json j = solution_json(*lm, sol, req.trace, ds.optimal_tolerance);

@@ -8,6 +8,7 @@ namespace mdplab {
 void add_solve_command(CLI::App& app);
 void add_problems_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_learn_command(CLI::App& app);
 void add_learners_command(CLI::App& app);

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   mdplab::add_solve_command(app);
   mdplab::add_problems_command(app);
   mdplab::add_export_command(app);
+  mdplab::add_convert_command(app);
   mdplab::add_evaluate_command(app);
   mdplab::add_learn_command(app);
   mdplab::add_learners_command(app);

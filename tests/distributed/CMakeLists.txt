@@ -15,3 +15,12 @@ foreach(ranks 1 2 3)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${MDPLAB_MPI_ENVIRONMENT}" TIMEOUT 120
                                           LABELS mpi PROCESSORS ${ranks})
 endforeach()
+
+# The tool itself under mpiexec: rank 0's JSON, the binary format read in parallel, and every
+# failure ending in one error line and a non-zero exit (tests/distributed/cli_checks.sh).
+add_test(NAME "distributed: mdplab --backend petsc output and failures under mpiexec"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh $<TARGET_FILE:mdplab_app>
+                 ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+set_tests_properties("distributed: mdplab --backend petsc output and failures under mpiexec"
+                     PROPERTIES ENVIRONMENT "${MDPLAB_MPI_ENVIRONMENT}" TIMEOUT 300 LABELS mpi
+                                PROCESSORS 3)

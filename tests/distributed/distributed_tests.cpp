@@ -20,9 +20,14 @@
 #include <iostream>
 #include <streambuf>
 
+#include <cstdio>
+#include <filesystem>
+
 #include "mdp/distributed/block.hpp"
+#include "mdp/distributed/mdpb_parallel.hpp"
 #include "mdp/distributed/session.hpp"
 #include "mdp/distributed/solver.hpp"
+#include "mdp/io/mdpb.hpp"
 #include "mdp/model/builder.hpp"
 #include "mdp/problems/random_mdp.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
@@ -265,6 +270,46 @@ TEST_CASE("distributed: blocks balanced by nonzeros") {
   int nonempty = 0;
   for (std::size_t r = 0; r + 1 < many.size(); ++r) nonempty += many[r + 1] > many[r] ? 1 : 0;
   CHECK(nonempty == 1);
+}
+
+TEST_CASE("distributed: a binary file is read in parallel into the blocks rank 0 would send") {
+  // One file per rank count: ctest runs the 1-, 2- and 3-rank tests side by side.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("mdplab_parallel_read_" + std::to_string(world_size) + ".mdpb"))
+                               .string();
+  const mdp::Mdp m = ragged_model(0.9);
+  dist::collective([&] {
+    if (world_rank == 0) mdp::write_mdpb(m, path);
+  });  // also the barrier: the file is complete before anyone reads it
+  const dist::StateBlock sent = dist::scatter_model(world_rank == 0 ? &m : nullptr);
+  const dist::StateBlock read = dist::read_mdpb_block(path);
+  CHECK(read.first_state == sent.first_state);
+  CHECK(read.first_row == sent.first_row);
+  CHECK(read.global_states == sent.global_states);
+  CHECK(read.global_rows == sent.global_rows);
+  CHECK(read.global_nonzeros == sent.global_nonzeros);
+  CHECK(read.state_rows == sent.state_rows);
+  CHECK(read.row_action == sent.row_action);
+  CHECK(read.row_nonzeros == sent.row_nonzeros);
+  CHECK(read.next_state == sent.next_state);
+  CHECK(read.probability == sent.probability);
+  CHECK(read.reward == sent.reward);
+  CHECK(read.state_names == sent.state_names);
+  CHECK(read.action_names == sent.action_names);
+  CHECK(read.discount == sent.discount);
+  // The blocks tile the model: their sizes add up to the whole.
+  long long states = read.num_local_states(), nonzeros = read.num_local_nonzeros();
+  states = dist::gather_partition(read).back();
+  CHECK(states == m.num_states());
+  (void)nonzeros;
+  // And a truncated file gives the same error on every rank instead of a hang.
+  dist::collective([&] {
+    if (world_rank == 0) std::filesystem::resize_file(path, std::filesystem::file_size(path) - 8);
+  });
+  CHECK_THROWS_WITH(dist::read_mdpb_block(path), Catch::Contains("truncated"));
+  dist::collective([&] {
+    if (world_rank == 0) std::remove(path.c_str());
+  });
 }
 
 int main(int argc, char** argv) {

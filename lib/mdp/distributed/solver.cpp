@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -352,12 +354,22 @@ class Engine {
   std::vector<RowIndex> greedy_;
 };
 
+// The peak resident set of this process (VmHWM of /proc/self/status), 0 if unavailable.
+std::int64_t peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024;
+  return 0;
+}
+
 void fill_report(DistributedReport& rep, const StateBlock& b, const Engine& e) {
   MPI_Comm_size(PETSC_COMM_WORLD, &rep.ranks);
   rep.first_state = gather_partition(b);
   rep.nonzeros = gather_one<std::int64_t>(b.num_local_nonzeros(), MPI_INT64_T);
   rep.halo = gather_one<std::int64_t>(e.halo(), MPI_INT64_T);
   rep.block_bytes = gather_one<std::int64_t>(static_cast<std::int64_t>(b.bytes()), MPI_INT64_T);
+  rep.peak_rss_bytes = gather_one<std::int64_t>(peak_rss_bytes(), MPI_INT64_T);
 }
 
 // A Krylov solver for (I − γP_π) v = r_π with the defaults of this backend — BiCGSTAB with
@@ -541,15 +553,43 @@ DistributedSolution solve(const StateBlock& block, const DistributedOptions& opt
   sol.lower = gather_to_root(lower, MPI_DOUBLE);
   sol.upper = gather_to_root(upper, MPI_DOUBLE);
   const std::vector<RowIndex> policy = gather_to_root(e.greedy(), MPI_INT64_T);
+  std::vector<ActionIndex> local_actions, local_optimal_actions;
+  for (const RowIndex k : e.greedy())
+    local_actions.push_back(k == kNoRow ? -1 : block.row_action[k - block.first_row]);
+  for (const RowIndex k : rows)
+    local_optimal_actions.push_back(block.row_action[k - block.first_row]);
+  out.policy_actions = gather_to_root(local_actions, MPI_INT32_T);
+  const std::vector<ActionIndex> all_optimal_actions =
+      gather_to_root(local_optimal_actions, MPI_INT32_T);
+  {
+    // State names as one character array with lengths.
+    std::vector<char> chars;
+    std::vector<std::int64_t> lengths;
+    for (const auto& n : block.state_names) {
+      chars.insert(chars.end(), n.begin(), n.end());
+      lengths.push_back(static_cast<std::int64_t>(n.size()));
+    }
+    const auto all_chars = gather_to_root(chars, MPI_CHAR);
+    const auto all_lengths = gather_to_root(lengths, MPI_INT64_T);
+    std::size_t at = 0;
+    for (const auto n : all_lengths) {
+      out.state_names.emplace_back(all_chars.data() + at, static_cast<std::size_t>(n));
+      at += static_cast<std::size_t>(n);
+    }
+  }
   const std::vector<std::int64_t> all_counts = gather_to_root(counts, MPI_INT64_T);
   const std::vector<RowIndex> all_rows = gather_to_root(rows, MPI_INT64_T);
   if (so.compute_q) sol.q = gather_to_root(q, MPI_DOUBLE);
   if (rank == 0) {
     sol.policy = Policy(policy.begin(), policy.end());
     out.optimal.resize(all_counts.size());
+    out.optimal_actions.resize(all_counts.size());
     std::size_t at = 0;
     for (std::size_t s = 0; s < all_counts.size(); ++s)
-      for (std::int64_t i = 0; i < all_counts[s]; ++i) out.optimal[s].push_back(all_rows[at++]);
+      for (std::int64_t i = 0; i < all_counts[s]; ++i) {
+        out.optimal_actions[s].push_back(all_optimal_actions[at]);
+        out.optimal[s].push_back(all_rows[at++]);
+      }
   }
   sol.seconds = clock.seconds();
   return out;

@@ -47,6 +47,9 @@ struct DistributedReport {
   std::vector<NonzeroIndex> nonzeros;     ///< nonzeros owned per rank
   std::vector<std::int64_t> halo;         ///< successor values received per backup, per rank
   std::vector<std::int64_t> block_bytes;  ///< bytes of each rank's model block
+  /// Peak resident memory of each rank (Linux VmHWM, bytes; 0 where unknown): the block, PETSc's
+  /// copy of P, the vectors, and the MPI library itself.
+  std::vector<std::int64_t> peak_rss_bytes;
 };
 
 /// A distributed solution, gathered on rank 0.
@@ -58,6 +61,13 @@ struct DistributedSolution {
   /// On rank 0: the rows within `optimal_tolerance` of the best Q in each state, in row order,
   /// computed as `optimal_actions` does (q_values.hpp), from the distributed Q.
   std::vector<std::vector<RowIndex>> optimal;
+  /// On rank 0: the action (index into the action names) of the policy in each state, -1 for a
+  /// terminal state, and of each optimal row: for output when no rank holds the whole model.
+  std::vector<ActionIndex> policy_actions;
+  /// On rank 0: the actions of `optimal`, state by state.
+  std::vector<std::vector<ActionIndex>> optimal_actions;
+  /// On rank 0: the names of all states (gathered from the blocks).
+  std::vector<std::string> state_names;
   /// The tie tolerance `optimal_action_tolerance` gives for the solution (global max |v|).
   double optimal_tolerance = 0.0;
   DistributedReport report;  ///< what the run did

@@ -1,6 +1,7 @@
 #include "mdp/lab/model_source.hpp"
 
 #include "mdp/io/cassandra.hpp"
+#include "mdp/io/mdpb.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp::lab {
@@ -15,6 +16,15 @@ LoadedModel load_model(const ModelSource& o) {
           "(e.g. NAME:gamma=0.9)");
     auto p = problems::make_problem(o.problem);
     return LoadedModel{std::move(p.mdp), std::move(p.grid), {}, o.problem, false};
+  }
+  if (is_mdpb_path(o.file)) {
+    Mdp m = read_mdpb(o.file);
+    if (o.discount) {
+      MdpData d = m.data();
+      d.discount = *o.discount;
+      m = Mdp(std::move(d));
+    }
+    return LoadedModel{std::move(m), std::nullopt, {}, o.file, false};
   }
   CassandraReadOptions ro;
   ro.row_sum_tolerance = o.file_row_tolerance;

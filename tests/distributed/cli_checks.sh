@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The petsc backend through the real tool under mpiexec: what rank 0 prints, and how every
+# failure ends — one `mdplab: error:` line, a non-zero exit of mpiexec, never a hang (each
+# launch is cut off after 60 s, which fails the test).
+# Usage: cli_checks.sh MDPLAB MPIEXEC WORKDIR
+set -u
+mdplab=$1 mpiexec=$2 work=$3
+mkdir -p "$work"
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+run() {  # run NAME RANKS ARGS... : stdout in $work/NAME.out, stderr in $work/NAME.err, rc in $rc
+  local name=$1 ranks=$2
+  shift 2
+  timeout 60 "$mpiexec" -np "$ranks" --oversubscribe "$mdplab" "$@" >"$work/$name.out" 2>"$work/$name.err"
+  rc=$?
+  if [[ $rc -eq 124 ]]; then fail "$name: mpiexec hung (killed after 60 s)"; fi
+}
+expect_one_error() {  # NAME PATTERN
+  local n
+  n=$(grep -c '^mdplab: error:' "$work/$1.err")
+  [[ $rc -ne 0 && $rc -ne 124 ]] || fail "$1: exit status $rc, expected a failure"
+  [[ $n -eq 1 ]] || fail "$1: $n 'mdplab: error:' lines, expected one: $(cat "$work/$1.err")"
+  grep -q "$2" "$work/$1.err" || fail "$1: the error does not mention '$2': $(cat "$work/$1.err")"
+}
+
+# 1. A solve on 3 ranks prints one JSON document (rank 0 only), equal to the serial solve within
+#    the two bounds, and a binary copy read in parallel gives the same values.
+"$mdplab" solve --problem random:states=60,actions=3,seed=4,gamma=0.95 --format json >"$work/serial.json" ||
+  fail "serial solve"
+"$mdplab" convert --problem random:states=60,actions=3,seed=4,gamma=0.95 --to "$work/model.mdpb" \
+  2>/dev/null || fail "convert"
+run petsc 3 solve --backend petsc --method pi --model "$work/model.mdpb" --format json -ksp_type gmres
+[[ $rc -eq 0 ]] || fail "petsc solve: exit $rc: $(cat "$work/petsc.err")"
+/usr/bin/python3 - "$work/serial.json" "$work/petsc.out" <<'PY' || fail "JSON comparison"
+import json, sys
+serial = json.load(open(sys.argv[1]))
+text = open(sys.argv[2]).read()
+petsc = json.loads(text)  # one document: a second rank printing would make this fail
+assert petsc["backend"] == "petsc" and petsc["distributed"]["ranks"] == 3, petsc["distributed"]
+assert petsc["distributed"]["ksp_type"] == "gmres"
+both = serial["error_bound"] + petsc["error_bound"]
+for s, (a, b) in enumerate(zip(serial["value"], petsc["value"])):
+    assert abs(a - b) <= both, (s, a, b, both)
+assert petsc["states"] == serial["states"] and len(petsc["policy"]) == 60
+PY
+
+# 2. Failures.
+printf 'discount: 0.9\nvalues: reward\nstates: 2\nactions: 1\nT: 0 : 0 : 7 1.0\n' >"$work/bad.mdp"
+run bad-file 2 solve --backend petsc --model "$work/bad.mdp"
+expect_one_error bad-file "bad.mdp"
+# (A truncated binary file is checked on 1, 2 and 3 ranks by mdplab_distributed_tests.)
+run bad-option 2 solve --backend petsc --problem gridworld --no-such-option
+expect_one_error bad-option "no-such-option"
+MDPLAB_FAULT_ALLOC_RANK=1 run alloc 2 solve --backend petsc --problem gridworld
+expect_one_error alloc "rank 1: out of memory"
+
+[[ $failures -eq 0 ]] && echo "all petsc command-line checks passed"
+exit $((failures > 0))
