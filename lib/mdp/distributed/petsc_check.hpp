@@ -14,16 +14,19 @@ void check(PetscErrorCode code, const char* call);
 /// An owned PETSc object (Vec, Mat, KSP): destroyed with the object.
 template <class T, PetscErrorCode (*Destroy)(T*)>
 struct Handle {
-  T h = nullptr;
+  T h = nullptr;  ///< the PETSc object, or null
   Handle() = default;
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
+  /// Destroys the object, if any.
   void reset() {
     if (h) Destroy(&h);
     h = nullptr;
   }
+  /// The object, for PETSc calls.
   operator T() const { return h; }
+  /// Destroys the current object and returns where PETSc writes a new one.
   T* out() {
     reset();
     return &h;
