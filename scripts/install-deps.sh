@@ -10,6 +10,7 @@ packages=(
   doxygen graphviz clang-format
   chromium libxml2-utils  # the report tests: render the HTML headless, check it is well-formed
   chromium-driver python3-selenium  # the walkthrough pages: stepped through in a real browser
+  libpetsc-real-dev libopenmpi-dev openmpi-bin  # the distributed backend (--backend petsc)
 )
 # Extra packages for optional parts, requested with MDPLAB_EXTRA_PACKAGES="pkg1 pkg2".
 if [[ -n "${MDPLAB_EXTRA_PACKAGES:-}" ]]; then

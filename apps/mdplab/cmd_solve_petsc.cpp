@@ -1,0 +1,236 @@
+// `solve --backend petsc` and `evaluate --backend petsc`: the model is read or built on rank 0
+// and scattered by blocks of states (mdp/distributed/block.hpp), solved by the distributed
+// solvers, and the result gathered on rank 0, which prints it exactly as the serial `solve`
+// does, plus what the distributed run did.
+
+#ifdef MDPLAB_HAVE_PETSC
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <optional>
+
+#include "backend.hpp"
+#include "mdp/distributed/block.hpp"
+#include "mdp/distributed/mdpb_parallel.hpp"
+#include "mdp/distributed/session.hpp"
+#include "mdp/distributed/solver.hpp"
+#include "mdp/io/mdpb.hpp"
+#include "mdp/lab/json_number.hpp"
+#include "mdp/lab/render.hpp"
+#include "mdp/lab/solution_report.hpp"
+#include "mdp/model/error.hpp"
+
+namespace mdplab {
+
+namespace {
+
+nlohmann::json report_json(const mdp::distributed::DistributedReport& r) {
+  nlohmann::json j;
+  j["ranks"] = r.ranks;
+  j["first_state"] = r.first_state;
+  j["nonzeros_per_rank"] = r.nonzeros;
+  j["halo_per_rank"] = r.halo;
+  j["block_bytes_per_rank"] = r.block_bytes;
+  j["peak_rss_bytes_per_rank"] = r.peak_rss_bytes;
+  j["bellman_sweeps"] = r.bellman_sweeps;
+  j["policy_sweeps"] = r.policy_sweeps;
+  j["ksp_iterations"] = r.ksp_iterations;
+  if (!r.ksp_type.empty()) {
+    j["ksp_type"] = r.ksp_type;
+    j["pc_type"] = r.pc_type;
+  }
+  j["seconds_in_bellman"] = r.seconds_in_bellman;
+  j["seconds_in_ksp"] = r.seconds_in_ksp;
+  return j;
+}
+
+std::string report_text(const mdp::distributed::DistributedReport& r) {
+  mdp::NonzeroIndex lo = -1, hi = 0;
+  for (auto z : r.nonzeros) {
+    lo = lo < 0 ? z : std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  std::int64_t halo = 0;
+  for (auto h : r.halo) halo += h;
+  std::string t = fmt::format(
+      "backend petsc on {} rank{}: {} to {} nonzeros per rank, {} successor values exchanged per "
+      "backup; {} Bellman backups",
+      r.ranks, r.ranks == 1 ? "" : "s", lo, hi, halo, r.bellman_sweeps);
+  if (r.policy_sweeps > 0) t += fmt::format(", {} partial-evaluation sweeps", r.policy_sweeps);
+  if (!r.ksp_type.empty())
+    t += fmt::format(", {} {} iterations ({} preconditioner)", r.ksp_iterations, r.ksp_type,
+                     r.pc_type);
+  return t + "\n";
+}
+
+void note_unused(const mdp::distributed::Session& session) {
+  for (const auto& o : session.unused_options())
+    std::cerr << "mdplab: note: PETSc option " << o
+              << " was not used (-ksp_* and -pc_* options apply to --method pi and to evaluate)\n";
+}
+
+// The JSON of `solve` when no rank holds the whole model (a binary file read in parallel):
+// the same keys, from what the distributed solver gathered.
+nlohmann::json blockwise_json(const std::string& source, const mdp::distributed::StateBlock& b,
+                              const mdp::distributed::DistributedSolution& ds, bool with_trace) {
+  const mdp::Solution& sol = ds.solution;
+  const bool cost = b.sense == mdp::Sense::cost;
+  const auto user = [cost](double v) { return cost ? -v : v; };
+  nlohmann::json j;
+  j["model"] = source;
+  j["states"] = ds.state_names;
+  j["actions"] = b.action_names;
+  j["discount"] = b.discount;
+  j["sense"] = cost ? "cost" : "reward";
+  j["pomdp"] = false;
+  j["notes"] = nlohmann::json::array();
+  j["method"] = mdp::to_string(sol.method);
+  nlohmann::json value = nlohmann::json::array(), lower = nlohmann::json::array(),
+                 upper = nlohmann::json::array(), policy = nlohmann::json::array(),
+                 best = nlohmann::json::array();
+  for (std::size_t s = 0; s < sol.value.size(); ++s) {
+    value.push_back(user(sol.value[s]));
+    lower.push_back(finite_or_null(cost ? -sol.upper[s] : sol.lower[s]));
+    upper.push_back(finite_or_null(cost ? -sol.lower[s] : sol.upper[s]));
+    const int a = ds.policy_actions[s];
+    policy.push_back(a < 0 ? nlohmann::json(nullptr) : nlohmann::json(b.action_names[a]));
+    nlohmann::json names = nlohmann::json::array();
+    for (const int o : ds.optimal_actions[s]) names.push_back(b.action_names[o]);
+    best.push_back(names);
+  }
+  j["value"] = value;
+  j["lower"] = lower;
+  j["upper"] = upper;
+  j["policy"] = policy;
+  j["optimal_actions"] = best;
+  j["optimal_actions_tolerance"] = ds.optimal_tolerance;
+  j["iterations"] = sol.iterations;
+  j["polish_steps"] = 0;
+  j["seconds"] = sol.seconds;
+  j["error_bound"] = finite_or_null(sol.error_bound);
+  j["partial"] = sol.partial;
+  if (with_trace) j["trace"] = trace_json(sol.trace);
+  return j;
+}
+
+std::string blockwise_text(const std::string& source, const mdp::distributed::StateBlock& b,
+                           const mdp::distributed::DistributedSolution& ds) {
+  const mdp::Solution& sol = ds.solution;
+  const bool cost = b.sense == mdp::Sense::cost;
+  std::string o = fmt::format("model   {}\n", source);
+  o += fmt::format(
+      "        {} states, {} actions, {} state-action rows, {} nonzeros, discount {}, {}\n",
+      b.global_states, b.action_names.size(), b.global_rows, b.global_nonzeros, num(b.discount, 10),
+      cost ? "costs (minimised)" : "rewards");
+  o += fmt::format(
+      "method  {}: {} iterations in {:.3g} s; every value is within {} of the optimum{}\n\n",
+      mdp::to_string(sol.method), sol.iterations, sol.seconds, num(sol.error_bound, 3),
+      sol.partial ? " (PARTIAL: interrupted)" : "");
+  std::vector<std::vector<std::string>> rows{{"state", cost ? "cost" : "value", "action"}};
+  for (std::size_t s = 0; s < sol.value.size(); ++s) {
+    const int a = ds.policy_actions[s];
+    rows.push_back({ds.state_names[s], num(cost ? -sol.value[s] : sol.value[s], 8),
+                    a < 0 ? "(terminal)" : b.action_names[a]});
+  }
+  return o + table(rows);
+}
+
+}  // namespace
+
+void run_solve_petsc(const PetscSolveRequest& req) {
+  check_backend("petsc");
+  namespace dist = mdp::distributed;
+  dist::Session session(petsc_options());
+  const bool root = session.rank() == 0;
+  std::optional<LoadedModel> lm;
+  // A binary model is read in parallel, each rank its own rows; anything else is read or built
+  // on rank 0 and scattered.
+  const bool blockwise = !req.model.file.empty() && mdp::is_mdpb_path(req.model.file);
+  dist::StateBlock block;
+  if (blockwise) {
+    block = dist::read_mdpb_block(req.model.file);
+    if (req.model.discount) block.discount = *req.model.discount;
+  } else {
+    dist::collective([&] {
+      if (root) lm.emplace(load_model(req.model));
+    });
+    if (root && req.format == Format::text) print_notes(*lm);
+    block = dist::scatter_model(root ? &lm->mdp : nullptr);
+  }
+  dist::DistributedOptions opts;
+  opts.method = mdp::parse_solve_method(req.method);
+  opts.solve = req.options;
+  opts.alpha = req.alpha;
+  Progress progress("solving");
+  if (root)
+    opts.solve.observer = [&progress, &req](const mdp::IterationRecord& r) {
+      progress.update(fmt::format("{} (petsc): iteration {}  span {:.3g}  bound {:.3g}", req.method,
+                                  r.iteration, r.span, r.bound));
+      return !interrupted();
+    };
+  dist::DistributedSolution ds = dist::solve(block, opts);
+  progress.clear();
+  if (root && blockwise) {
+    if (req.format == Format::json) {
+      nlohmann::json j = blockwise_json(req.model.file, block, ds, req.trace);
+      j["backend"] = "petsc";
+      j["distributed"] = report_json(ds.report);
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << blockwise_text(req.model.file, block, ds) << report_text(ds.report);
+    }
+    note_unused(session);
+  } else if (root) {
+    const mdp::Solution& sol = ds.solution;
+    if (req.format == Format::json) {
+      nlohmann::json j = solution_json(*lm, sol, req.trace, ds.optimal_tolerance);
+      j["backend"] = "petsc";
+      j["distributed"] = report_json(ds.report);
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << solution_text(*lm, sol, req.trace, ds.optimal_tolerance);
+      std::cout << report_text(ds.report);
+      if (req.render) render_solution(std::cout, *lm, sol, detect_render_style());
+    }
+    note_unused(session);
+  }
+  if (ds.solution.partial) exit_code() = kExitInterrupted;
+}
+
+bool run_evaluate_petsc(const PetscEvaluateRequest& req, std::optional<LoadedModel>& lm,
+                        PolicyInput& in, mdp::Evaluation& ev, nlohmann::json& extra) {
+  check_backend("petsc");
+  namespace dist = mdp::distributed;
+  dist::Session session(petsc_options());
+  const bool root = session.rank() == 0;
+  dist::collective([&] {
+    if (!root) return;
+    lm.emplace(load_model(req.model));
+    in = load_policy(lm->mdp, req.policy);
+    if (in.stochastic)
+      throw mdp::InvalidArgument(
+          "the petsc backend evaluates deterministic policies; this one is stochastic "
+          "(--backend serial evaluates it)");
+  });
+  const dist::StateBlock block = dist::scatter_model(root ? &lm->mdp : nullptr);
+  const std::vector<mdp::RowIndex> rows =
+      dist::scatter_policy(block, root ? &in.deterministic : nullptr);
+  const dist::DistributedEvaluation de =
+      dist::evaluate(block, rows, req.tolerance, req.max_iterations);
+  if (!root) return false;
+  ev.value = de.value;
+  ev.method = mdp::EvaluationMethod::iterative;
+  ev.error_bound = de.error_bound;
+  ev.iterations = de.iterations;
+  ev.seconds = de.seconds;
+  ev.residual = de.residual;
+  ev.inverse_norm = 1.0 / (1.0 - lm->mdp.discount());
+  extra = report_json(de.report);
+  note_unused(session);
+  return true;
+}
+
+}  // namespace mdplab
+
+#endif  // MDPLAB_HAVE_PETSC
