@@ -108,14 +108,17 @@ void run_horizon(const SolveArgs& a, const LoadedModel& lm) {
 void run_solve(const SolveArgs& a) {
   check_backend(a.backend);
   if (a.backend == "petsc") {
-    if (a.horizon >= 0 || !(a.method == "vi" || a.method == "mpi" || a.method == "pi"))
+    // auto is inexact policy iteration here: the algorithm madupite runs at scale, where
+    // each KSP solve is cheap against the sweeps value iteration would need.
+    const std::string method = a.method == "auto" ? "pi" : a.method;
+    if (a.horizon >= 0 || !(method == "vi" || method == "mpi" || method == "pi"))
       throw mdp::InvalidArgument(
           "--backend petsc runs --method vi, mpi or pi (" +
           (a.horizon >= 0 ? std::string("--horizon") : "--method " + a.method) +
           " is serial only)");
     PetscSolveRequest req;
     req.model = a.model;
-    req.method = a.method;
+    req.method = method;
     req.options = solve_options(a);
     req.alpha = a.ksp_alpha;
     req.trace = a.trace;
