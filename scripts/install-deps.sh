@@ -9,6 +9,7 @@ packages=(
   catch2 libcli11-dev nlohmann-json3-dev libfmt-dev libbenchmark-dev
   doxygen graphviz clang-format
   chromium libxml2-utils  # the report tests: render the HTML headless, check it is well-formed
+  pybind11-dev python3-dev python3-numpy python3-scipy  # the Python module (apps/python)
 )
 # Extra packages for optional parts, requested with MDPLAB_EXTRA_PACKAGES="pkg1 pkg2".
 if [[ -n "${MDPLAB_EXTRA_PACKAGES:-}" ]]; then

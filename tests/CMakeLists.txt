@@ -51,6 +51,16 @@ target_precompile_headers(mdplab_lab_tests PRIVATE <catch2/catch.hpp> <string> <
 catch_discover_tests(mdplab_lab_tests TEST_PREFIX "lab: ")
 add_subdirectory(layers)
 
+# The Python module (apps/python): one ctest runs the unittest discovery of tests/python/ with
+# the build tree's package on PYTHONPATH; the learner tests run the real mdplab binary.
+if(TARGET mdplab_python)
+  add_test(NAME "python: unittest discover tests/python"
+           COMMAND ${MDPLAB_PYTHON_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
+                   -p "test_*.py")
+  set_tests_properties("python: unittest discover tests/python" PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${MDPLAB_PYTHON_DIR};MDPLAB_EXE=$<TARGET_FILE:mdplab_app>;MDPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # The CMake package: install into a scratch prefix, build tests/package/ against it, run it.
 # Not in the sanitizer build: it checks the install and the package config, no sanitized code
 # (and the consumer would need the sanitizer flags that mdplab_options keeps private).

@@ -1,0 +1,95 @@
+// The extension module `mdplab._core`: the exceptions, and the module definition that binds
+// the rest (core_models.cpp, core_learn.cpp). The package `mdplab` (mdplab/__init__.py) is the
+// public face; this module's names are re-exported there.
+#include <string>
+
+#include "core.hpp"
+#include "mdp/model/error.hpp"
+
+namespace mdplab_py {
+namespace {
+
+// The exception classes, created once at import. Python owns them through the module's
+// attributes; these are borrowed pointers, valid while the module lives (for ever once loaded).
+PyObject* g_error = nullptr;
+PyObject* g_model_error = nullptr;
+PyObject* g_parse_error = nullptr;
+PyObject* g_solver_error = nullptr;
+PyObject* g_invalid_argument = nullptr;
+
+// A class `mdplab.NAME` deriving from mdplab.Error and the standard class `standard`, so that
+// `except ValueError` catches a bad model as Python code expects, and `except mdplab.Error`
+// catches everything the library refuses.
+PyObject* make_exception(py::module_& m, const char* name, PyObject* standard, const char* doc) {
+  PyObject* bases = PyTuple_Pack(2, g_error, standard);
+  const std::string qualified = std::string("mdplab.") + name;
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
+  Py_DECREF(bases);
+  if (type == nullptr) throw py::error_already_set();
+  m.add_object(name, py::handle(type));
+  return type;
+}
+
+// Sets the Python error of a library exception: its class, its message (the library's words),
+// and `remedies`, the option fields (keyword arguments in Python) whose change would get past
+// it; a ParseError also carries `file` and `line`.
+void raise_library_error(PyObject* type, const mdp::Error& e) {
+  py::object instance =
+      py::reinterpret_steal<py::object>(PyObject_CallFunction(type, "s", e.what()));
+  if (!instance) return;  // the call itself failed: its error is set
+  py::list remedies;
+  for (auto f : e.remedies()) remedies.append(mdp::to_string(f));
+  instance.attr("remedies") = remedies;
+  if (const auto* pe = dynamic_cast<const mdp::ParseError*>(&e)) {
+    instance.attr("file") = pe->file();
+    instance.attr("line") = pe->line();
+  }
+  PyErr_SetObject(type, instance.ptr());
+}
+
+}  // namespace
+}  // namespace mdplab_py
+
+PYBIND11_MODULE(_core, m) {
+  namespace py = pybind11;
+  using namespace mdplab_py;
+  m.doc() = "mdplab's compiled core (use the package `mdplab`, which re-exports it).";
+
+  g_error = PyErr_NewExceptionWithDoc("mdplab.Error",
+                                      "Base class of every error mdplab's library raises.",
+                                      PyExc_Exception, nullptr);
+  m.add_object("Error", py::handle(g_error));
+  g_model_error = make_exception(
+      m, "ModelError", PyExc_ValueError,
+      "A model that violates an invariant: a negative, NaN or non-normalised probability, an "
+      "index out of range, a discount outside (0, 1], a bad shape or dtype.");
+  g_parse_error = make_exception(
+      m, "ParseError", PyExc_ValueError,
+      "A file that cannot be read; `file` and `line` say where (line 0: the whole file).");
+  g_solver_error = make_exception(
+      m, "SolverError", PyExc_RuntimeError,
+      "A solver that cannot return a certified answer (iteration cap, unbounded value, a state "
+      "that never terminates); `remedies` names the keyword arguments that may help.");
+  g_invalid_argument =
+      make_exception(m, "InvalidArgument", PyExc_ValueError,
+                     "An argument outside its domain: an unknown name, a bad parameter value.");
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const mdp::ParseError& e) {
+      raise_library_error(g_parse_error, e);
+    } catch (const mdp::ModelError& e) {
+      raise_library_error(g_model_error, e);
+    } catch (const mdp::SolverError& e) {
+      raise_library_error(g_solver_error, e);
+    } catch (const mdp::InvalidArgument& e) {
+      raise_library_error(g_invalid_argument, e);
+    } catch (const mdp::Error& e) {
+      raise_library_error(g_error, e);
+    }
+  });
+
+  bind_models(m);
+  bind_learning(m);
+}

@@ -1,0 +1,309 @@
+"""Gymnasium-style environments over mdplab's models, and learners driven a step at a time.
+
+The environments follow Gymnasium's API (``reset(seed=...) -> (obs, info)``, ``step(a) ->
+(obs, reward, terminated, truncated, info)``, ``action_space.n``, ``observation_space.n``)
+without depending on Gymnasium: the spaces are small classes with the same attributes.
+"""
+
+from __future__ import annotations
+
+import operator
+import os
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._core import InvalidArgument, Mdp, Rng
+
+
+def _fresh_seed() -> int:
+    return int.from_bytes(os.urandom(8), "little")
+
+
+class Discrete:
+    """A finite space {start, ..., start + n - 1} (Gymnasium's ``spaces.Discrete``)."""
+
+    def __init__(self, n: int, start: int = 0, seed: Optional[int] = None):
+        self.n = int(n)
+        self.start = int(start)
+        self.shape = ()
+        self.dtype = np.dtype(np.int64)
+        self._rng = np.random.default_rng(seed)
+
+    def seed(self, seed: Optional[int] = None) -> None:
+        """Reseeds ``sample``."""
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self, mask: Optional[np.ndarray] = None) -> int:
+        """A uniform element (among those where ``mask`` is 1, when given)."""
+        if mask is not None:
+            allowed = np.flatnonzero(np.asarray(mask))
+            if len(allowed) == 0:
+                raise InvalidArgument("sample: the mask allows no action")
+            return self.start + int(self._rng.choice(allowed))
+        return self.start + int(self._rng.integers(self.n))
+
+    def contains(self, x: Any) -> bool:
+        """Whether ``x`` is an element."""
+        try:
+            v = operator.index(x)
+        except TypeError:
+            return False
+        return self.start <= v < self.start + self.n
+
+    __contains__ = contains
+
+    def __repr__(self) -> str:
+        return f"Discrete({self.n})" if self.start == 0 else f"Discrete({self.n}, start={self.start})"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Discrete) and (self.n, self.start) == (other.n, other.start)
+
+
+class Box:
+    """A box in R^n with componentwise bounds (Gymnasium's ``spaces.Box``)."""
+
+    def __init__(self, low, high, seed: Optional[int] = None):
+        self.low = np.asarray(low, dtype=np.float64)
+        self.high = np.asarray(high, dtype=np.float64)
+        self.shape = self.low.shape
+        self.dtype = np.dtype(np.float64)
+        self._rng = np.random.default_rng(seed)
+
+    def seed(self, seed: Optional[int] = None) -> None:
+        """Reseeds ``sample``."""
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self) -> np.ndarray:
+        """A point: uniform where bounded, normal where unbounded."""
+        lo = np.where(np.isfinite(self.low), self.low, -1.0)
+        hi = np.where(np.isfinite(self.high), self.high, 1.0)
+        return self._rng.uniform(lo, hi)
+
+    def contains(self, x: Any) -> bool:
+        """Whether ``x`` lies in the box."""
+        a = np.asarray(x, dtype=np.float64)
+        return a.shape == self.shape and bool(np.all(a >= self.low) and np.all(a <= self.high))
+
+    __contains__ = contains
+
+    def __repr__(self) -> str:
+        return f"Box({self.low}, {self.high}, {self.shape})"
+
+
+class MdpEnv:
+    """A finite model as a Gymnasium-style environment, sampled in O(1) per step.
+
+    Observations are state indices (``observation_space = Discrete(S)``); actions are action
+    indices into ``mdp.action_names`` (``action_space = Discrete(A)``). A state may lack some
+    actions: ``info['action_mask']`` (int8, one per action) says which it has, and stepping an
+    unavailable action raises InvalidArgument. An episode ``terminated`` when it reaches a
+    terminal state (its value is 0) and is ``truncated`` after ``max_episode_steps`` steps
+    (None: no limit). Every random draw comes from ``self.rng`` (an mdplab.Rng), reseeded by
+    ``reset(seed=...)``: a seed gives the same episodes as the library's runs.
+    """
+
+    metadata = {"render_modes": []}
+    render_mode = None
+
+    def __init__(self, mdp: Mdp, max_episode_steps: Optional[int] = None):
+        if not isinstance(mdp, Mdp):
+            raise InvalidArgument(f"MdpEnv: expected an mdplab.Mdp, got {type(mdp).__name__}")
+        limit = 0 if max_episode_steps is None else int(max_episode_steps)
+        if limit < 0:
+            raise InvalidArgument("max_episode_steps must be positive (or None for no limit)")
+        self.mdp = mdp
+        self.core = _core._MdpEnv(mdp, limit)
+        self.observation_space = Discrete(mdp.num_states)
+        self.action_space = Discrete(mdp.num_actions)
+        self.rng: Optional[Rng] = None
+        self.spec = None
+        r = np.asarray(mdp.nonzero_rewards)
+        self.reward_range = (float(r.min()), float(r.max())) if len(r) else (0.0, 0.0)
+        self._table = None
+
+    @property
+    def unwrapped(self) -> "MdpEnv":
+        """The environment itself (there are no wrappers)."""
+        return self
+
+    @property
+    def max_episode_steps(self) -> Optional[int]:
+        """The episode step limit (None: no limit)."""
+        n = self.core.max_episode_steps
+        return None if n == 0 else n
+
+    def actions(self, state: int) -> list:
+        """The action indices available in ``state`` (empty if it is terminal), in row order."""
+        return self.core.actions(int(state))
+
+    def action_mask(self, state: int) -> np.ndarray:
+        """An int8 array, 1 for each action available in ``state``."""
+        mask = np.zeros(self.mdp.num_actions, dtype=np.int8)
+        mask[self.core.actions(int(state))] = 1
+        return mask
+
+    def _info(self, obs: int) -> dict:
+        return {"action_mask": self.action_mask(obs), "state_name": self.mdp.state_names[obs]}
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Starts an episode from the model's start distribution (uniform over non-terminal
+        states when it has none), or from ``options['state']``. Returns (obs, info)."""
+        if seed is not None:
+            self.rng = Rng(int(seed))
+        elif self.rng is None:
+            self.rng = Rng(_fresh_seed())
+        if options and "state" in options:
+            obs = self.core.reset_to(int(options["state"]), self.rng)
+        else:
+            obs = self.core.reset(self.rng)
+        return obs, self._info(obs)
+
+    def step(self, action):
+        """Applies ``action`` (an action index). Returns (obs, reward, terminated, truncated,
+        info). Raises InvalidArgument before reset, after the episode ended, or for an action
+        the state lacks."""
+        try:
+            a = operator.index(action)
+        except TypeError:
+            raise InvalidArgument(
+                f"step: an action is an integer index, got {type(action).__name__}") from None
+        if self.rng is None:
+            raise InvalidArgument("step() needs a running episode: call reset() first")
+        obs, reward, terminated, truncated = self.core.step_action(a, self.rng)
+        return obs, reward, terminated, truncated, self._info(obs)
+
+    def close(self) -> None:
+        """Nothing to release (Gymnasium API)."""
+
+    def __repr__(self) -> str:
+        return f"<mdplab.MdpEnv {self.mdp.name!r}: {self.mdp.num_states} states>"
+
+
+def make_env(name: str, max_episode_steps: Optional[int] = None, **params) -> MdpEnv:
+    """The environment of problem ``name`` (``mdplab.problems.list()``), built with ``params``."""
+    from . import problems
+    return MdpEnv(problems.make(name, **params), max_episode_steps)
+
+
+def _param_text(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _hyper(params: dict) -> dict:
+    """Python keyword arguments as the CLI's learner keys: ``lambda_`` is ``lambda``,
+    ``dyna_model`` is ``dyna-model``, ``initial_value`` is ``initial-value``."""
+    return {k.rstrip("_").replace("_", "-"): _param_text(v) for k, v in params.items()}
+
+
+class Learner:
+    """A model-free learner (``mdplab.learners()``) over an MdpEnv, driven a step at a time::
+
+        obs, info = env.reset(seed=1)
+        learner.start_episode(obs)
+        while True:
+            a = learner.act()
+            obs, r, terminated, truncated, info = env.step(a)
+            learner.observe(a, r, obs, terminated, truncated)
+            if terminated or truncated:
+                break
+        learner.end_episode()
+
+    Actions are action indices, as the environment takes them. Hyper-parameters are keyword
+    arguments with the CLI's names and syntax (``alpha=0.5``, ``epsilon='glie:b=100'``); a
+    parameter the algorithm does not use is refused. ``rng`` is the generator the learner draws
+    from (default: ``Rng(seed)``); pass ``env.rng`` to share one stream, as the library's runs
+    do. ``policy`` (prediction only): 'uniform', 'optimal', 'first' or a policy file.
+    """
+
+    def __init__(self, env: MdpEnv, algorithm: str, *, rng: Optional[Rng] = None, seed: int = 0,
+                 policy: str = "uniform", steps_clock: bool = False, **params):
+        if not isinstance(env, MdpEnv):
+            raise InvalidArgument(f"Learner: expected an mdplab.MdpEnv, got {type(env).__name__}")
+        self.env = env
+        self.rng = rng if rng is not None else Rng(int(seed))
+        self.core = _core.Learner(env.core, algorithm,
+                                  _hyper(params), policy,
+                                  steps_clock)
+
+    @property
+    def algorithm(self) -> str:
+        """The algorithm's name."""
+        return self.core.algorithm
+
+    @property
+    def kind(self) -> str:
+        """'control' or 'prediction'."""
+        return self.core.kind
+
+    def exploring_start(self) -> Optional[int]:
+        """Exploring starts (mc-es): the state the next episode must start in (give it to
+        ``env.reset(options={'state': s})``), or None."""
+        return self.core.exploring_start(self.rng)
+
+    def start_episode(self, state: int) -> None:
+        """Starts an episode in ``state`` (the environment's first observation)."""
+        self.core.start_episode(int(state))
+
+    def act(self) -> int:
+        """The action index to take in the current state."""
+        s = self.core.state
+        return self.env.core.actions(s)[self.core.act(self.rng)]
+
+    def observe(self, action: int, reward: float, next_state: int, terminated: bool,
+                truncated: bool) -> None:
+        """Learns from the step just taken with ``action`` from the current state."""
+        acts = self.env.core.actions(self.core.state)
+        try:
+            position = acts.index(operator.index(action))
+        except ValueError:
+            raise InvalidArgument(f"observe: action {action} is not available in the current "
+                                  f"state") from None
+        self.core.observe(position, float(reward), int(next_state), bool(terminated),
+                          bool(truncated), self.rng)
+
+    def end_episode(self) -> None:
+        """Ends the episode (Monte Carlo returns, n-step tails)."""
+        self.core.end_episode()
+
+    def run_episode(self, max_steps: int = 0):
+        """One whole episode in C++ on ``self.env`` (GIL released), drawing from ``self.rng``:
+        returns (return, length, terminated, truncated)."""
+        return self.core.run_episode(self.rng, int(max_steps))
+
+    def train(self, episodes: int, max_steps: int = 0) -> np.ndarray:
+        """Runs ``episodes`` episodes; returns their undiscounted returns."""
+        return np.array([self.run_episode(max_steps)[0] for _ in range(int(episodes))])
+
+    @property
+    def episodes(self) -> int:
+        """Episodes completed."""
+        return self.core.episodes
+
+    @property
+    def steps(self) -> int:
+        """Steps of the completed episodes."""
+        return self.core.steps
+
+    def state_values(self) -> np.ndarray:
+        """V per state (max_a Q for control)."""
+        return self.core.state_values()
+
+    def action_values(self) -> np.ndarray:
+        """Q per state–action row (control; empty for prediction)."""
+        return self.core.action_values()
+
+    def greedy_policy(self) -> np.ndarray:
+        """The greedy action index per state (-1 in terminal states)."""
+        pos = self.core.greedy_actions()
+        table_rows = np.asarray(self.env.mdp.state_rows)
+        acts = np.asarray(self.env.mdp.row_actions)
+        out = np.full(len(pos), -1, dtype=np.int64)
+        ok = pos >= 0
+        out[ok] = acts[table_rows[:-1][ok] + pos[ok]]
+        return out
