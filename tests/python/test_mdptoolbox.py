@@ -145,13 +145,13 @@ class QLearning(unittest.TestCase):
         self.assertEqual(q.Q.shape, (3, 2))
         self.assertEqual(q.iter, 20000)
         self.assertEqual(len(q.mean_discrepancy), 200)
-        # Q-learning is an estimate: with α = 0.1 and 20000 steps its greedy action in the
-        # young states is the optimal 'wait' (Q*(s, wait) − Q*(s, cut) > 4 there), and V is
-        # within 30% of V* (the constant step size leaves a noise floor of that order here).
+        # Q-learning is an estimate. Q*(s, wait) − Q*(s, cut) is 3.0, 5.4 and 8.4 in the three
+        # states, far above the learner's noise: over seeds 0–9 every run's greedy policy was
+        # (0, 0, 0) and its V within 3.5% of V*; 10% leaves three times that margin.
         Pd, r = dense(P, R)
         v_star = optimal_by_enumeration(Pd, r, 0.96)
-        self.assertEqual(q.policy[:2], (0, 0))
-        np.testing.assert_allclose(q.V, v_star, rtol=0.3)
+        self.assertEqual(q.policy, (0, 0, 0))
+        np.testing.assert_allclose(q.V, v_star, rtol=0.1)
 
     def test_errors(self):
         P, R = example.forest()
