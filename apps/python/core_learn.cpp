@@ -401,6 +401,10 @@ void bind_learning(py::module_& m) {
             if (next < 0 || next >= l.env->m->num_states())
               throw mdp::InvalidArgument("observe: next state " + std::to_string(next) +
                                          " is out of range");
+            if (!terminated && !truncated && l.env->m->is_terminal(next))
+              throw mdp::InvalidArgument("observe: state '" + l.env->m->state_name(next) +
+                                         "' is terminal, so the step terminated "
+                                         "(terminated=True)");
             const mdp::StateIndex s = l.learner->state();
             if (action < 0 || action >= l.env->m->num_actions_in(s))
               throw mdp::InvalidArgument("observe: action position " + std::to_string(action) +

@@ -1,6 +1,7 @@
 // The extension module `mdplab._core`: the exceptions, and the module definition that binds
 // the rest (core_models.cpp, core_learn.cpp). The package `mdplab` (mdplab/__init__.py) is the
 // public face; this module's names are re-exported there.
+#include <stdexcept>
 #include <string>
 
 #include "core.hpp"
@@ -87,6 +88,9 @@ PYBIND11_MODULE(_core, m) {
       raise_library_error(g_invalid_argument, e);
     } catch (const mdp::Error& e) {
       raise_library_error(g_error, e);
+    } catch (const std::logic_error& e) {
+      // A call out of order (act twice, start an episode during one): the caller's mistake.
+      raise_library_error(g_invalid_argument, mdp::InvalidArgument(e.what()));
     }
   });
 

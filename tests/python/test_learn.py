@@ -125,6 +125,16 @@ class StepByStep(unittest.TestCase):
         learner = mdplab.Learner(env, "q-learning")
         with self.assertRaises(mdplab.InvalidArgument):
             learner.act()  # no episode
+        obs, _ = env.reset(seed=0)
+        learner.start_episode(obs)
+        a = learner.act()
+        with self.assertRaises(mdplab.InvalidArgument):
+            learner.act()  # twice without observe
+        goal = int(np.flatnonzero(env.mdp.terminal)[0])
+        with self.assertRaises(mdplab.InvalidArgument):
+            learner.observe(a, -1.0, goal, False, False)  # a terminal state ends the episode
+        with self.assertRaises(mdplab.InvalidArgument):
+            learner.start_episode(obs)  # one is under way
         with self.assertRaises(mdplab.InvalidArgument):
             mdplab.learn("cliff-walk", "q-learning", episodes=5, runs=1, colour=3)
 
