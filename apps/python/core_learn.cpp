@@ -23,6 +23,8 @@
 #include "mdp/lab/model_source.hpp"
 #include "mdp/learn/learner.hpp"
 #include "mdp/model/error.hpp"
+#include "mdp/problems/cartpole_environment.hpp"
+#include "mdp/problems/pendulum_environment.hpp"
 #include "mdp/util/random.hpp"
 
 namespace mdplab_py {
@@ -79,6 +81,76 @@ struct PyMdpEnv {
     return step_position(static_cast<int>(*row - m->row_begin(s)), rng);
   }
 };
+
+// A simulator with a hidden continuous state and discrete observations (the cells of its
+// state), with the same guards as PyMdpEnv: the cart-pole and the pendulum of problems/.
+struct PySimEnv {
+  std::unique_ptr<mdp::Environment> env;
+  bool running = false;
+  std::int64_t steps = 0;
+
+  mdp::StateIndex reset(mdp::Rng& rng) {
+    running = true;
+    steps = 0;
+    return env->reset(rng);
+  }
+  mdp::StateIndex reset_to(mdp::StateIndex s, mdp::Rng& rng) {
+    if (!env->supports_reset_to())
+      throw mdp::InvalidArgument(env->name() + " cannot start in a given state");
+    if (s < 0 || s >= env->num_states() || env->is_terminal(s))
+      throw mdp::InvalidArgument("reset_to: " + std::to_string(s) +
+                                 " is not a non-terminal observation");
+    running = true;
+    steps = 0;
+    return env->reset_to(s, rng);
+  }
+  mdp::StepResult step_position(int position, mdp::Rng& rng) {
+    if (!running)
+      throw mdp::InvalidArgument(
+          "step() needs a running episode: call reset() first (and again after an episode "
+          "terminated or was truncated)");
+    const auto acts = env->actions(env->observation());
+    if (position < 0 || position >= static_cast<int>(acts.size()))
+      throw mdp::InvalidArgument("action position " + std::to_string(position) +
+                                 " is out of range (the observation has " +
+                                 std::to_string(acts.size()) + " actions)");
+    const mdp::StepResult r = env->step(position, rng);
+    ++steps;
+    if (r.terminated || r.truncated) running = false;
+    return r;
+  }
+  mdp::StepResult step_action(int a, mdp::Rng& rng) {
+    if (!running) return step_position(-1, rng);
+    const auto acts = env->actions(env->observation());
+    for (std::size_t i = 0; i < acts.size(); ++i)
+      if (acts[i] == a) return step_position(static_cast<int>(i), rng);
+    throw mdp::InvalidArgument("action " + std::to_string(a) +
+                               " is not available in the current observation");
+  }
+};
+
+// The simulators by name: "cartpole" (bins cells per variable), "pendulum-balance",
+// "pendulum-swingup" (the default tasks of docs/pendulum.md).
+std::shared_ptr<PySimEnv> make_simulator(const std::string& name, std::int64_t max_episode_steps,
+                                         int bins) {
+  auto out = std::make_shared<PySimEnv>();
+  if (name == "cartpole") {
+    mdp::problems::CartPoleDiscretisation d;
+    d.bins = bins;
+    out->env = std::make_unique<mdp::problems::CartPoleEnvironment>(d);
+  } else if (name == "pendulum-balance") {
+    out->env = std::make_unique<mdp::problems::PendulumEnvironment>(
+        mdp::problems::PendulumTask::balance());
+  } else if (name == "pendulum-swingup") {
+    out->env = std::make_unique<mdp::problems::PendulumEnvironment>(
+        mdp::problems::PendulumTask::swingup());
+  } else {
+    throw mdp::InvalidArgument("unknown simulator '" + name +
+                               "' (known: cartpole, pendulum-balance, pendulum-swingup)");
+  }
+  if (max_episode_steps > 0) out->env->set_max_episode_steps(max_episode_steps);
+  return out;
+}
 
 // A learner over a PyMdpEnv, which it keeps alive (its layout refers to the model).
 struct PyLearner {
@@ -344,6 +416,42 @@ void bind_learning(py::module_& m) {
             if (s < 0 || s >= e.m->num_states())
               throw mdp::InvalidArgument("state " + std::to_string(s) + " is out of range");
             const auto a = e.env.actions(s);
+            return std::vector<mdp::ActionIndex>(a.begin(), a.end());
+          },
+          py::arg("state"));
+
+  py::class_<PySimEnv, std::shared_ptr<PySimEnv>>(
+      m, "_SimEnv", "A simulator sampled one step at a time (the core of mdplab.SimulatorEnv).")
+      .def(py::init(&make_simulator), py::arg("name"), py::arg("max_episode_steps") = 0,
+           py::arg("bins") = 6)
+      .def("reset", &PySimEnv::reset, py::arg("rng"))
+      .def("reset_to", &PySimEnv::reset_to, py::arg("state"), py::arg("rng"))
+      .def(
+          "step_action",
+          [](PySimEnv& e, int a, mdp::Rng& rng) { return step_tuple(e.step_action(a, rng)); },
+          py::arg("action"), py::arg("rng"))
+      .def(
+          "step_position",
+          [](PySimEnv& e, int a, mdp::Rng& rng) { return step_tuple(e.step_position(a, rng)); },
+          py::arg("position"), py::arg("rng"))
+      .def_property_readonly("observation", [](const PySimEnv& e) { return e.env->observation(); })
+      .def_property_readonly("running", [](const PySimEnv& e) { return e.running; })
+      .def_property_readonly("episode_steps", [](const PySimEnv& e) { return e.steps; })
+      .def_property(
+          "max_episode_steps", [](const PySimEnv& e) { return e.env->max_episode_steps(); },
+          [](PySimEnv& e, std::int64_t n) { e.env->set_max_episode_steps(n); })
+      .def_property_readonly("num_states", [](const PySimEnv& e) { return e.env->num_states(); })
+      .def_property_readonly("state_names", [](const PySimEnv& e) { return e.env->state_names(); })
+      .def_property_readonly("action_names",
+                             [](const PySimEnv& e) { return e.env->action_names(); })
+      .def_property_readonly("discount", [](const PySimEnv& e) { return e.env->discount(); })
+      .def_property_readonly("name", [](const PySimEnv& e) { return e.env->name(); })
+      .def(
+          "actions",
+          [](const PySimEnv& e, mdp::StateIndex s) {
+            if (s < 0 || s >= e.env->num_states())
+              throw mdp::InvalidArgument("observation " + std::to_string(s) + " is out of range");
+            const auto a = e.env->actions(s);
             return std::vector<mdp::ActionIndex>(a.begin(), a.end());
           },
           py::arg("state"));

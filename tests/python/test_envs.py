@@ -69,6 +69,36 @@ class Conformance(unittest.TestCase):
                 with self.assertRaises(mdplab.InvalidArgument):
                     env.step(0)  # the episode is over
 
+    def test_every_simulator(self):
+        for name in mdplab.simulators():
+            with self.subTest(simulator=name):
+                env = mdplab.SimulatorEnv(name, max_episode_steps=30)
+                self.assertIsNone(env.mdp)
+                self.assertEqual(env.max_episode_steps, 30)
+                a = rollout(env, 77, 150, 4)
+                self.assertEqual(a, rollout(mdplab.SimulatorEnv(name, max_episode_steps=30), 77,
+                                            150, 4))
+                self.assertNotEqual(a, rollout(env, 78, 150, 4))
+                obs, info = env.reset(seed=2)
+                self.assertTrue(env.observation_space.contains(obs))
+                steps = 0
+                while True:
+                    obs, r, term, trunc, info = env.step(
+                        env.action_space.sample(mask=info["action_mask"]))
+                    steps += 1
+                    self.assertTrue(env.observation_space.contains(obs))
+                    self.assertEqual(term, env.actions(obs) == [])  # the failure cell
+                    self.assertFalse(term and trunc)
+                    self.assertEqual(trunc, not term and steps == 30)
+                    if term or trunc:
+                        break
+                with self.assertRaises(mdplab.InvalidArgument):
+                    env.step(0)
+        with self.assertRaises(mdplab.InvalidArgument):
+            mdplab.SimulatorEnv("no-such-simulator")
+        with self.assertRaises(mdplab.InvalidArgument):
+            mdplab.Learner(mdplab.SimulatorEnv("cartpole"), "q-learning")
+
     def test_truncation_without_termination(self):
         # The forest never terminates: every episode is truncated at the limit, exactly.
         env = mdplab.make_env("forest", max_episode_steps=7)

@@ -92,39 +92,22 @@ class Box:
         return f"Box({self.low}, {self.high}, {self.shape})"
 
 
-class MdpEnv:
-    """A finite model as a Gymnasium-style environment, sampled in O(1) per step.
-
-    Observations are state indices (``observation_space = Discrete(S)``); actions are action
-    indices into ``mdp.action_names`` (``action_space = Discrete(A)``). A state may lack some
-    actions: ``info['action_mask']`` (int8, one per action) says which it has, and stepping an
-    unavailable action raises InvalidArgument. An episode ``terminated`` when it reaches a
-    terminal state (its value is 0) and is ``truncated`` after ``max_episode_steps`` steps
-    (None: no limit). Every random draw comes from ``self.rng`` (an mdplab.Rng), reseeded by
-    ``reset(seed=...)``: a seed gives the same episodes as the library's runs.
-    """
+class _DiscreteEnv:
+    """What MdpEnv and SimulatorEnv share: Gymnasium's reset/step over a compiled core."""
 
     metadata = {"render_modes": []}
     render_mode = None
 
-    def __init__(self, mdp: Mdp, max_episode_steps: Optional[int] = None):
-        if not isinstance(mdp, Mdp):
-            raise InvalidArgument(f"MdpEnv: expected an mdplab.Mdp, got {type(mdp).__name__}")
-        limit = 0 if max_episode_steps is None else int(max_episode_steps)
-        if limit < 0:
-            raise InvalidArgument("max_episode_steps must be positive (or None for no limit)")
-        self.mdp = mdp
-        self.core = _core._MdpEnv(mdp, limit)
-        self.observation_space = Discrete(mdp.num_states)
-        self.action_space = Discrete(mdp.num_actions)
+    def _setup(self, core, state_names, action_names) -> None:
+        self.core = core
+        self._state_names = state_names
+        self.observation_space = Discrete(len(state_names))
+        self.action_space = Discrete(len(action_names))
         self.rng: Optional[Rng] = None
         self.spec = None
-        r = np.asarray(mdp.nonzero_rewards)
-        self.reward_range = (float(r.min()), float(r.max())) if len(r) else (0.0, 0.0)
-        self._table = None
 
     @property
-    def unwrapped(self) -> "MdpEnv":
+    def unwrapped(self):
         """The environment itself (there are no wrappers)."""
         return self
 
@@ -140,16 +123,15 @@ class MdpEnv:
 
     def action_mask(self, state: int) -> np.ndarray:
         """An int8 array, 1 for each action available in ``state``."""
-        mask = np.zeros(self.mdp.num_actions, dtype=np.int8)
+        mask = np.zeros(self.action_space.n, dtype=np.int8)
         mask[self.core.actions(int(state))] = 1
         return mask
 
     def _info(self, obs: int) -> dict:
-        return {"action_mask": self.action_mask(obs), "state_name": self.mdp.state_names[obs]}
+        return {"action_mask": self.action_mask(obs), "state_name": self._state_names[obs]}
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
-        """Starts an episode from the model's start distribution (uniform over non-terminal
-        states when it has none), or from ``options['state']``. Returns (obs, info)."""
+        """Starts an episode (from ``options['state']`` when given). Returns (obs, info)."""
         if seed is not None:
             self.rng = Rng(int(seed))
         elif self.rng is None:
@@ -177,12 +159,66 @@ class MdpEnv:
     def close(self) -> None:
         """Nothing to release (Gymnasium API)."""
 
+
+class MdpEnv(_DiscreteEnv):
+    """A finite model as a Gymnasium-style environment, sampled in O(1) per step.
+
+    Observations are state indices (``observation_space = Discrete(S)``); actions are action
+    indices into ``mdp.action_names`` (``action_space = Discrete(A)``). A state may lack some
+    actions: ``info['action_mask']`` (int8, one per action) says which it has, and stepping an
+    unavailable action raises InvalidArgument. An episode ``terminated`` when it reaches a
+    terminal state (its value is 0) and is ``truncated`` after ``max_episode_steps`` steps
+    (None: no limit). Every random draw comes from ``self.rng`` (an mdplab.Rng), reseeded by
+    ``reset(seed=...)``: a seed gives the same episodes as the library's runs. The model's start
+    distribution is used (uniform over non-terminal states when it has none).
+    """
+
+    def __init__(self, mdp: Mdp, max_episode_steps: Optional[int] = None):
+        if not isinstance(mdp, Mdp):
+            raise InvalidArgument(f"MdpEnv: expected an mdplab.Mdp, got {type(mdp).__name__}")
+        limit = 0 if max_episode_steps is None else int(max_episode_steps)
+        if limit < 0:
+            raise InvalidArgument("max_episode_steps must be positive (or None for no limit)")
+        self.mdp = mdp
+        self._setup(_core._MdpEnv(mdp, limit), mdp.state_names, mdp.action_names)
+        r = np.asarray(mdp.nonzero_rewards)
+        self.reward_range = (float(r.min()), float(r.max())) if len(r) else (0.0, 0.0)
+
     def __repr__(self) -> str:
         return f"<mdplab.MdpEnv {self.mdp.name!r}: {self.mdp.num_states} states>"
 
 
+class SimulatorEnv(_DiscreteEnv):
+    """A simulator with a hidden continuous state, observed through a grid of cells, as a
+    Gymnasium-style environment: ``'cartpole'`` (the tabular cart-pole, ``bins`` cells per
+    variable, 200-step episodes), ``'pendulum-balance'`` and ``'pendulum-swingup'`` (the
+    cart-pendulum tasks of docs/pendulum.md, simulated, not their learned models). Observations
+    are cell indices; the last cell is the failure, a terminal observation. Same API and
+    seeding as MdpEnv; there is no model, so ``mdp`` is None."""
+
+    def __init__(self, name: str, max_episode_steps: Optional[int] = None, bins: int = 6):
+        limit = 0 if max_episode_steps is None else int(max_episode_steps)
+        if limit < 0:
+            raise InvalidArgument("max_episode_steps must be positive (or None for the default)")
+        core = _core._SimEnv(str(name), limit, int(bins))
+        self.mdp = None
+        self.name = core.name
+        self.discount = core.discount
+        self._setup(core, core.state_names, core.action_names)
+        self.reward_range = (-float("inf"), float("inf"))
+
+    def __repr__(self) -> str:
+        return f"<mdplab.SimulatorEnv {self.name!r}: {self.observation_space.n} observations>"
+
+
+def simulators() -> list:
+    """The names SimulatorEnv takes."""
+    return ["cartpole", "pendulum-balance", "pendulum-swingup"]
+
+
 def make_env(name: str, max_episode_steps: Optional[int] = None, **params) -> MdpEnv:
-    """The environment of problem ``name`` (``mdplab.problems.list()``), built with ``params``."""
+    """The environment of problem ``name`` (``mdplab.problems.list()``), built with ``params``.
+    For the simulators themselves use ``SimulatorEnv(name)``."""
     from . import problems
     return MdpEnv(problems.make(name, **params), max_episode_steps)
 
