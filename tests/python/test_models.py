@@ -107,6 +107,15 @@ class Cassandra(unittest.TestCase):
             return [ln for ln in text.splitlines() if not ln.startswith("#")]
         self.assertEqual(body(mdplab.cassandra_text(back)), body(mdplab.cassandra_text(m)))
 
+    def test_round_trip_of_terminal_states_and_per_state_actions(self):
+        for name in ("cliff-walk", "recycling-robot"):
+            m = mdplab.problems.make(name)
+            back = mdplab.parse_cassandra(mdplab.cassandra_text(m))
+            for field in ("state_rows", "row_actions", "next_states", "probabilities",
+                          "nonzero_rewards", "terminal"):
+                np.testing.assert_array_equal(getattr(back, field), getattr(m, field),
+                                              err_msg=f"{name} {field}")
+
     def test_a_model_the_format_cannot_express(self):
         P, R = forest_arrays()
         m = mdplab.Mdp.from_arrays(P, R, 0.9, state_names=["young tree", "mid", "old"])

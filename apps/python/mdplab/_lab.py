@@ -34,10 +34,8 @@ def to_numpy(doc: Any) -> Any:
     return doc
 
 
-def _model(model: Union[Mdp, str], params: Optional[dict] = None) -> Union[Mdp, str]:
-    if isinstance(model, Mdp):
-        return model
-    if isinstance(model, str):
+def _model(model: Union[Mdp, str]) -> Union[Mdp, str]:
+    if isinstance(model, (Mdp, str)):
         return model
     raise InvalidArgument(
         f"a model is an mdplab.Mdp or a problem spec such as 'cliff-walk' or "

@@ -76,7 +76,7 @@ class Box:
         self._rng = np.random.default_rng(seed)
 
     def sample(self) -> np.ndarray:
-        """A point: uniform where bounded, normal where unbounded."""
+        """A point: uniform within the bounds (on [-1, 1) along an unbounded axis)."""
         lo = np.where(np.isfinite(self.low), self.low, -1.0)
         hi = np.where(np.isfinite(self.high), self.high, 1.0)
         return self._rng.uniform(lo, hi)
