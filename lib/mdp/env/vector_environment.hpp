@@ -43,6 +43,12 @@ class VectorEnvironment {
   virtual std::span<const double> observation_low() const noexcept = 0;
   /// Componentwise upper bounds of the observation (+∞ where unbounded), size n.
   virtual std::span<const double> observation_high() const noexcept = 0;
+  /// Lower corner of a finite box holding nearly every observation the task produces, for
+  /// scaling features (tile widths, a network's input normalisation) where the bounds are
+  /// infinite; defaults to `observation_low()`. Values outside it still occur and are valid.
+  virtual std::span<const double> scale_low() const noexcept { return observation_low(); }
+  /// Upper corner of that box; defaults to `observation_high()`.
+  virtual std::span<const double> scale_high() const noexcept { return observation_high(); }
   /// Names of the observation's components (for reports), size n.
   virtual const std::vector<std::string>& observation_names() const noexcept = 0;
   /// Number of actions.

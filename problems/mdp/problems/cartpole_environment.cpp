@@ -4,54 +4,37 @@
 
 namespace mdp::problems {
 
-CartPoleEnvironment::CartPoleEnvironment(CartPoleDiscretisation d, double gamma,
-                                         std::int64_t max_episode_steps) {
+std::shared_ptr<const GridDiscretiser> cartpole_grid(const CartPoleDiscretisation& d) {
   d.validate();
-  if (!(gamma > 0.0 && gamma <= 1.0))
-    throw InvalidArgument("cartpole: the discount must be in (0, 1]");
-  set_max_episode_steps(max_episode_steps);
-  auto sh = std::make_shared<Shared>();
-  sh->state_names = d.state_names();
-  sh->disc = d;
-  sh->gamma = gamma;
-  sh->actions = {0, 1};
-  sh->action_names = {"left", "right"};
-  shared_ = std::move(sh);
+  const CartPolePlant& p = d.plant;
+  return std::make_shared<const GridDiscretiser>(
+      std::vector<double>{-p.x_threshold, -d.x_dot_limit, -p.theta_threshold, -d.theta_dot_limit},
+      std::vector<double>{p.x_threshold, d.x_dot_limit, p.theta_threshold, d.theta_dot_limit},
+      std::vector<int>(4, d.bins), std::vector<std::string>{"x", "v", "t", "w"});
 }
+
+namespace {
+
+std::unique_ptr<VectorEnvironment> cartpole_task_for(const CartPoleDiscretisation& d, double gamma,
+                                                     std::int64_t limit) {
+  d.validate();
+  return std::make_unique<CartPoleTask>(d.plant, gamma, limit);
+}
+
+}  // namespace
+
+CartPoleEnvironment::CartPoleEnvironment(CartPoleDiscretisation d, double gamma,
+                                         std::int64_t max_episode_steps)
+    : DiscretisedEnvironment(cartpole_task_for(d, gamma, max_episode_steps), cartpole_grid(d),
+                             "END"),
+      disc_(d) {}
 
 std::string CartPoleEnvironment::name() const {
-  return "cartpole (bins " + std::to_string(shared_->disc.bins) + ")";
-}
-
-StateIndex CartPoleEnvironment::reset(Rng& rng) {
-  x_ = cartpole_reset(rng);
-  t_ = 0;
-  return obs_ = shared_->disc.cell_of(x_);
-}
-
-StepResult CartPoleEnvironment::step(int action, Rng& /*rng*/) {
-  const CartPoleDiscretisation& d = shared_->disc;
-  x_ = cartpole_step(d.plant, x_, action);
-  ++t_;
-  const bool done = cartpole_terminated(d.plant, x_);
-  obs_ = done ? d.terminal() : d.cell_of(x_);
-  StepResult r;  // fields by name: the layout is the environment layer's business
-  r.next = obs_;
-  r.reward = 1.0;
-  r.terminated = done;
-  r.truncated = !done && limit_ > 0 && t_ >= limit_;
-  return r;
-}
-
-void CartPoleEnvironment::set_max_episode_steps(std::int64_t limit) {
-  if (limit < 0) throw InvalidArgument("the episode step limit must be non-negative");
-  limit_ = limit;
+  return "cartpole (bins " + std::to_string(disc_.bins) + ")";
 }
 
 std::unique_ptr<Environment> CartPoleEnvironment::clone() const {
-  auto e = std::make_unique<CartPoleEnvironment>(*this);
-  e->t_ = 0;
-  return e;
+  return std::make_unique<CartPoleEnvironment>(*this);
 }
 
 }  // namespace mdp::problems
