@@ -10,12 +10,14 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "learn_vector.hpp"
 #include "learner_options.hpp"
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
 #include "mdp/lab/learn_report.hpp"
 #include "mdp/learn/learner.hpp"
+#include "mdp/learn/vector_catalogue.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/model/policy.hpp"
 
@@ -30,9 +32,15 @@ struct LearnArgs {
   bool no_reference = false;
   bool render = false;
   Format format = Format::text;
+  VectorLearnFlags vector;  ///< the approximate learners' flags (learn_vector.hpp)
 };
 
 void run_learn(LearnArgs& a) {
+  if (is_vector_algorithm(a.algo)) {
+    run_vector_learn(a.model, a.algo, a.learner, a.vector, a.render, a.no_reference, a.format);
+    return;
+  }
+  refuse_vector_flags(a.algo, a.vector);
   const mdp::AlgorithmInfo& info = mdp::algorithm_info(a.algo);
   const LearnerOptions& lo = a.learner;
   check_used(info, lo.params, lo.given());
@@ -131,8 +139,17 @@ void add_learn_command(CLI::App& app) {
   add_model_options(cmd, args->model);
   std::string names;
   for (const auto& i : mdp::algorithms()) names += (names.empty() ? "" : ", ") + i.name;
-  cmd->add_option("--algo,-a", args->algo, "The algorithm: " + names)->required();
+  std::string vector_names;
+  for (const auto& i : mdp::vector_algorithms())
+    vector_names += (vector_names.empty() ? "" : ", ") + i.name;
+  cmd->add_option("--algo,-a", args->algo,
+                  "The algorithm: " + names +
+                      "; on continuous tasks (--problem cartpole, "
+                      "mountain-car, pendulum-balance, pendulum-swingup): " +
+                      vector_names)
+      ->required();
   add_learner_options(cmd, args->learner);
+  add_vector_learn_options(cmd, args->vector);
   cmd->add_flag("--render", args->render,
                 "Grid problems: draw the learned values and greedy policy (and the exact ones)");
   cmd->add_flag("--no-reference", args->no_reference,
@@ -145,6 +162,13 @@ void add_learn_command(CLI::App& app) {
         "Learners see only sampled transitions (alias tables, O(1) per step); the exact solution "
         "(policy evaluation for prediction, policy iteration for control) is computed "
         "separately to report the errors. Output is identical for any --threads.";
+    for (const auto& info : mdp::vector_algorithms())
+      if (info.name == args->algo.substr(0, args->algo.find(':')))
+        text += "\n\n" + info.name + " (" + info.title + ", " + info.source + ") reads:\n" +
+                vector_parameters_help(info) +
+                "Other hyper-parameter flags are refused for it; any setting may also be given "
+                "as --algo " +
+                info.name + ":key=value,...";
     for (const auto& info : mdp::algorithms())
       if (info.name == args->algo)
         text += "\n\n" + info.name + " (" + info.title + ", Sutton & Barto " + info.section +

@@ -8,8 +8,10 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "learn_vector.hpp"
 #include "learner_options.hpp"
 #include "mdp/learn/learner.hpp"
+#include "mdp/learn/vector_catalogue.hpp"
 
 namespace mdplab {
 
@@ -47,6 +49,25 @@ void run_learners(Format format) {
                    {"exploring_starts", info.needs_exploring_starts},
                    {"parameters", params}});
     }
+    // The approximate learners (continuous tasks), after the tabular ones.
+    for (const auto& info : mdp::vector_algorithms()) {
+      nlohmann::json params = nlohmann::json::array();
+      for (const auto& p : info.parameters) {
+        nlohmann::json q{{"name", p.name},
+                         {"type", mdp::to_string(p.type)},
+                         {"default", p.default_value},
+                         {"description", p.description}};
+        if (!p.choices.empty()) q["choices"] = p.choices;
+        params.push_back(q);
+      }
+      j.push_back({{"name", info.name},
+                   {"title", info.title},
+                   {"section", info.source},
+                   {"kind", "approximate-control"},
+                   {"episodic_only", false},
+                   {"exploring_starts", false},
+                   {"parameters", params}});
+    }
     std::cout << j.dump(2) << '\n';
     return;
   }
@@ -54,7 +75,12 @@ void run_learners(Format format) {
     std::cout << fmt::format("{}\n    {} (Sutton & Barto {}), {}\n{}\n", info.name, info.title,
                              info.section, kind_name(info.kind), learner_parameters_help(info));
   std::cout << "Set a parameter with its flag (mdplab learn --algo sarsa --alpha 0.5) or in a "
-               "learner spec (mdplab compare --learners sarsa:alpha=0.5)\n";
+               "learner spec (mdplab compare --learners sarsa:alpha=0.5)\n\n"
+               "Approximate learners, for the continuous tasks (mdplab learn --problem "
+               "mountain-car --algo sarsa-linear --features tiles:tilings=8,tiles=8):\n\n";
+  for (const auto& info : mdp::vector_algorithms())
+    std::cout << fmt::format("{}\n    {} ({}), approximate control\n{}\n", info.name, info.title,
+                             info.source, vector_parameters_help(info));
 }
 
 }  // namespace

@@ -12,7 +12,9 @@ TEST_CASE("mdplab learners lists every algorithm with its parameters", "[cli][le
   auto j = run_mdplab({"learners", "--format", "json"});
   REQUIRE(j.exit_code == 0);
   const auto list = nlohmann::json::parse(j.out);
-  REQUIRE(list.size() == 19);
+  // The tabular learners (the approximate ones follow, kind "approximate-control").
+  REQUIRE(std::count_if(list.begin(), list.end(),
+                        [](const auto& a) { return a["kind"] != "approximate-control"; }) == 19);
   bool found = false;
   for (const auto& a : list) {
     CHECK(a.contains("title"));
