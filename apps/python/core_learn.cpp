@@ -24,6 +24,7 @@
 #include "mdp/learn/learner.hpp"
 #include "mdp/model/error.hpp"
 #include "mdp/problems/cartpole_environment.hpp"
+#include "mdp/problems/continuous.hpp"
 #include "mdp/problems/pendulum_environment.hpp"
 #include "mdp/util/random.hpp"
 
@@ -148,6 +149,46 @@ std::shared_ptr<PySimEnv> make_simulator(const std::string& name, std::int64_t m
     throw mdp::InvalidArgument("unknown simulator '" + name +
                                "' (known: cartpole, pendulum-balance, pendulum-swingup)");
   }
+  if (max_episode_steps > 0) out->env->set_max_episode_steps(max_episode_steps);
+  return out;
+}
+
+// A continuous-observation task (`mdp::VectorEnvironment`, any of the registry's), with the
+// guards of PyMdpEnv. Observations are returned as fresh arrays: the library's spans are valid
+// only until the next step, and Gymnasium's callers keep observations across steps.
+struct PyVectorEnv {
+  std::unique_ptr<mdp::VectorEnvironment> env;
+  bool running = false;
+  std::int64_t steps = 0;
+
+  py::array observation_array(std::span<const double> o) const {
+    return owned_array(std::vector<double>(o.begin(), o.end()));
+  }
+  py::array reset(mdp::Rng& rng) {
+    running = true;
+    steps = 0;
+    return observation_array(env->reset(rng));
+  }
+  py::tuple step(int a, mdp::Rng& rng) {
+    if (!running)
+      throw mdp::InvalidArgument(
+          "step() needs a running episode: call reset() first (and again after an episode "
+          "terminated or was truncated)");
+    if (a < 0 || a >= env->num_actions())
+      throw mdp::InvalidArgument("action " + std::to_string(a) + " is out of range (there are " +
+                                 std::to_string(env->num_actions()) + " actions)");
+    const mdp::VectorStepResult r = env->step(a, rng);
+    ++steps;
+    if (r.terminated || r.truncated) running = false;
+    return py::make_tuple(observation_array(env->observation()), r.reward, r.terminated,
+                          r.truncated);
+  }
+};
+
+std::shared_ptr<PyVectorEnv> make_vector_env(const std::string& spec,
+                                             std::int64_t max_episode_steps) {
+  auto out = std::make_shared<PyVectorEnv>();
+  out->env = mdp::problems::make_vector_environment(spec);
   if (max_episode_steps > 0) out->env->set_max_episode_steps(max_episode_steps);
   return out;
 }
@@ -455,6 +496,57 @@ void bind_learning(py::module_& m) {
             return std::vector<mdp::ActionIndex>(a.begin(), a.end());
           },
           py::arg("state"));
+
+  py::class_<PyVectorEnv, std::shared_ptr<PyVectorEnv>>(
+      m, "_VectorEnv", "A continuous-observation task (the core of mdplab.VectorEnv).")
+      .def(py::init(&make_vector_env), py::arg("spec"), py::arg("max_episode_steps") = 0)
+      .def("reset", &PyVectorEnv::reset, py::arg("rng"))
+      .def("step", &PyVectorEnv::step, py::arg("action"), py::arg("rng"))
+      .def_property_readonly("running", [](const PyVectorEnv& e) { return e.running; })
+      .def_property_readonly("episode_steps", [](const PyVectorEnv& e) { return e.steps; })
+      .def_property(
+          "max_episode_steps", [](const PyVectorEnv& e) { return e.env->max_episode_steps(); },
+          [](PyVectorEnv& e, std::int64_t n) { e.env->set_max_episode_steps(n); })
+      .def_property_readonly("observation_size",
+                             [](const PyVectorEnv& e) { return e.env->observation_size(); })
+      .def_property_readonly(
+          "observation_low",
+          [](const PyVectorEnv& e) { return e.observation_array(e.env->observation_low()); })
+      .def_property_readonly(
+          "observation_high",
+          [](const PyVectorEnv& e) { return e.observation_array(e.env->observation_high()); })
+      .def_property_readonly(
+          "scale_low", [](const PyVectorEnv& e) { return e.observation_array(e.env->scale_low()); })
+      .def_property_readonly(
+          "scale_high",
+          [](const PyVectorEnv& e) { return e.observation_array(e.env->scale_high()); })
+      .def_property_readonly("observation_names",
+                             [](const PyVectorEnv& e) { return e.env->observation_names(); })
+      .def_property_readonly("num_actions",
+                             [](const PyVectorEnv& e) { return e.env->num_actions(); })
+      .def_property_readonly("action_names",
+                             [](const PyVectorEnv& e) { return e.env->action_names(); })
+      .def_property_readonly("discount", [](const PyVectorEnv& e) { return e.env->discount(); })
+      .def_property_readonly("name", [](const PyVectorEnv& e) { return e.env->name(); });
+  m.def("_continuous_list", [] {
+    py::list out;
+    for (const auto& p : mdp::problems::continuous_problems()) {
+      py::list params;
+      for (const auto& q : p.parameters) {
+        py::dict d;
+        d["name"] = q.name;
+        d["default"] = q.default_value;
+        d["description"] = q.description;
+        params.append(d);
+      }
+      py::dict d;
+      d["name"] = p.name;
+      d["description"] = p.description;
+      d["parameters"] = params;
+      out.append(d);
+    }
+    return out;
+  });
 
   py::class_<PyLearner, std::shared_ptr<PyLearner>>(
       m, "Learner",

@@ -99,6 +99,55 @@ class Conformance(unittest.TestCase):
         with self.assertRaises(mdplab.InvalidArgument):
             mdplab.Learner(mdplab.SimulatorEnv("cartpole"), "q-learning")
 
+    def test_every_vector_environment(self):
+        names = [t["name"] for t in mdplab.vector_envs()]
+        self.assertIn("cartpole", names)
+        for name in names:
+            with self.subTest(task=name):
+                env = mdplab.VectorEnv(name, max_episode_steps=40)
+                box = env.observation_space
+                self.assertEqual(box.shape, (len(env.observation_names),))
+                self.assertEqual(env.action_space.n, len(env.action_names))
+
+                def run(seed):
+                    pick = np.random.default_rng(1)
+                    obs, _ = env.reset(seed=seed)
+                    out = [obs]
+                    for _ in range(120):
+                        obs, r, term, trunc, _ = env.step(int(pick.integers(env.action_space.n)))
+                        out.append(np.append(obs, [r, term, trunc]))
+                        if term or trunc:
+                            out.append(env.reset()[0])
+                    return np.concatenate(out)
+                a = run(5)
+                np.testing.assert_array_equal(a, run(5))  # the seed decides everything
+                self.assertFalse(np.array_equal(a, run(6)))
+                obs, _ = env.reset(seed=2)
+                first = obs.copy()
+                steps = 0
+                while True:
+                    obs, r, term, trunc, _ = env.step(0)
+                    steps += 1
+                    # Inside the box until the end: pendulum-balance's last observation (the
+                    # angle past ±π/2 that failed) lies outside its declared bounds.
+                    if not term:
+                        self.assertTrue(box.contains(obs), (obs, box.low, box.high))
+                    self.assertIsInstance(r, float)
+                    self.assertFalse(term and trunc)
+                    self.assertEqual(trunc, not term and steps == 40)
+                    if term or trunc:
+                        break
+                self.assertFalse(np.shares_memory(first, obs))
+                with self.assertRaises(mdplab.InvalidArgument):
+                    env.step(0)
+                env.reset(seed=0)
+                with self.assertRaises(mdplab.InvalidArgument):
+                    env.step(env.action_space.n)
+        with self.assertRaises(mdplab.InvalidArgument):
+            mdplab.VectorEnv("no-such-task")
+        with self.assertRaises(mdplab.InvalidArgument):
+            mdplab.VectorEnv("cartpole", colour=1)
+
     def test_truncation_without_termination(self):
         # The forest never terminates: every episode is truncated at the limit, exactly.
         env = mdplab.make_env("forest", max_episode_steps=7)

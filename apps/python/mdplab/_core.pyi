@@ -202,6 +202,25 @@ class _SimEnv:
     def step_position(self, position: int, rng: Rng) -> Tuple[int, float, bool, bool]: ...
     def actions(self, state: int) -> list[int]: ...
 
+class _VectorEnv:
+    """The compiled core of mdplab.VectorEnv."""
+    def __init__(self, spec: str, max_episode_steps: int = 0) -> None: ...
+    running: bool
+    episode_steps: int
+    max_episode_steps: int
+    observation_size: int
+    observation_low: npt.NDArray[np.float64]
+    observation_high: npt.NDArray[np.float64]
+    scale_low: npt.NDArray[np.float64]
+    scale_high: npt.NDArray[np.float64]
+    observation_names: list[str]
+    num_actions: int
+    action_names: list[str]
+    discount: float
+    name: str
+    def reset(self, rng: Rng) -> npt.NDArray[np.float64]: ...
+    def step(self, action: int, rng: Rng) -> Tuple[npt.NDArray[np.float64], float, bool, bool]: ...
+
 class Learner:
     """The compiled learner behind mdplab.Learner (actions are positions)."""
     def __init__(self, env: _MdpEnv, algorithm: str, params: dict[str, str] = ...,

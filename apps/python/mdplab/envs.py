@@ -211,6 +211,80 @@ class SimulatorEnv(_DiscreteEnv):
         return f"<mdplab.SimulatorEnv {self.name!r}: {self.observation_space.n} observations>"
 
 
+class VectorEnv:
+    """A continuous-observation task (the registry of ``mdplab.vector_envs()``: cart-pole,
+    mountain car, the pendulum tasks) with Gymnasium's API: observations are float64 arrays in
+    ``observation_space`` (a Box; its ``low``/``high`` are -inf/+inf where unbounded), actions
+    are ``0 .. action_space.n - 1``. ``terminated``: the task ended (a failure, the goal);
+    ``truncated``: the step limit cut the episode (``max_episode_steps``, None: the task's
+    own). Parameters are keyword arguments (``VectorEnv('cartpole', max_steps=200)``). Every
+    random draw comes from ``self.rng``, reseeded by ``reset(seed=...)``. Each observation is a
+    fresh array (the library reuses its buffer at the next step)."""
+
+    metadata = {"render_modes": []}
+    render_mode = None
+
+    def __init__(self, name: str, max_episode_steps: Optional[int] = None, **params):
+        from .problems import spec
+        limit = 0 if max_episode_steps is None else int(max_episode_steps)
+        if limit < 0:
+            raise InvalidArgument("max_episode_steps must be positive (or None for the task's)")
+        self.core = _core._VectorEnv(spec(name, **params), limit)
+        self.name = self.core.name
+        self.discount = self.core.discount
+        self.observation_names = self.core.observation_names
+        self.action_names = self.core.action_names
+        self.observation_space = Box(self.core.observation_low, self.core.observation_high)
+        self.scale_low = self.core.scale_low
+        self.scale_high = self.core.scale_high
+        self.action_space = Discrete(self.core.num_actions)
+        self.reward_range = (-float("inf"), float("inf"))
+        self.rng: Optional[Rng] = None
+        self.spec = None
+
+    @property
+    def unwrapped(self) -> "VectorEnv":
+        """The environment itself (there are no wrappers)."""
+        return self
+
+    @property
+    def max_episode_steps(self) -> Optional[int]:
+        """The episode step limit (None: no limit)."""
+        n = self.core.max_episode_steps
+        return None if n == 0 else n
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Starts an episode. Returns (obs, info)."""
+        if seed is not None:
+            self.rng = Rng(int(seed))
+        elif self.rng is None:
+            self.rng = Rng(_fresh_seed())
+        return self.core.reset(self.rng), {}
+
+    def step(self, action):
+        """Applies ``action``. Returns (obs, reward, terminated, truncated, info)."""
+        try:
+            a = operator.index(action)
+        except TypeError:
+            raise InvalidArgument(
+                f"step: an action is an integer index, got {type(action).__name__}") from None
+        if self.rng is None:
+            raise InvalidArgument("step() needs a running episode: call reset() first")
+        obs, reward, terminated, truncated = self.core.step(a, self.rng)
+        return obs, reward, terminated, truncated, {}
+
+    def close(self) -> None:
+        """Nothing to release (Gymnasium API)."""
+
+    def __repr__(self) -> str:
+        return f"<mdplab.VectorEnv {self.name!r}: observations in R^{self.core.observation_size}>"
+
+
+def vector_envs() -> list:
+    """The continuous-observation tasks: dicts with name, description and parameters."""
+    return _core._continuous_list()
+
+
 def simulators() -> list:
     """The names SimulatorEnv takes."""
     return ["cartpole", "pendulum-balance", "pendulum-swingup"]
