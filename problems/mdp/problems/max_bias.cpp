@@ -68,6 +68,28 @@ Mdp max_bias(const MaxBiasParams& p) {
   return b.build();
 }
 
+MaxBiasNormalEnvironment::MaxBiasNormalEnvironment(const MaxBiasParams& p) : p_(p) {
+  MaxBiasParams one = p;
+  one.nodes = 1;  // B's actions pay their expected reward in the model
+  model_ = std::make_shared<const Mdp>(max_bias(one));
+  inner_ = std::make_unique<MdpEnvironment>(*model_);
+  b_ = 1;  // the builder's second state
+}
+
+MaxBiasNormalEnvironment::MaxBiasNormalEnvironment(const MaxBiasNormalEnvironment& other)
+    : Environment(other),
+      p_(other.p_),
+      model_(other.model_),
+      inner_(other.inner_->clone()),
+      b_(other.b_) {}
+
+StepResult MaxBiasNormalEnvironment::step(int action, Rng& rng) {
+  const bool from_b = inner_->observation() == b_;
+  StepResult r = inner_->step(action, rng);
+  if (from_b) r.reward = rng.normal(p_.mean, p_.stddev);
+  return r;
+}
+
 void register_max_bias() {
   MaxBiasParams d;
   register_problem(

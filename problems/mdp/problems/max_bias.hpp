@@ -18,8 +18,10 @@
 /// default 7 nodes: zero skew, kurtosis 3, up to the 13th moment), with support within about
 /// ±3.75 σ. A's `right` leads to the terminal state `end`.
 
+#include <memory>
 #include <vector>
 
+#include "mdp/env/mdp_environment.hpp"
 #include "mdp/problems/registry.hpp"
 
 namespace mdp::problems {
@@ -41,6 +43,48 @@ std::pair<std::vector<double>, std::vector<double>> gauss_hermite_normal(int n);
 
 /// Builds the maximisation-bias MDP. Throws `InvalidArgument` naming the bad parameter.
 Mdp max_bias(const MaxBiasParams& p = {});
+
+/// A learner's environment for the max-bias problem in which B's rewards are drawn from the
+/// true N(mean, stddev²) — the book's experiment — while the exact model (`model()`, built with
+/// one node: B's actions pay their expected reward `mean`) keeps the expected rewards, so Q*
+/// is unchanged. Each step out of B draws one standard normal (Marsaglia polar) after the
+/// model's own draws.
+class MaxBiasNormalEnvironment final : public Environment {
+ public:
+  /// The environment for `p` (its `nodes` is ignored: the model has one outcome per action).
+  explicit MaxBiasNormalEnvironment(const MaxBiasParams& p = {});
+  /// A copy with fresh per-episode state.
+  MaxBiasNormalEnvironment(const MaxBiasNormalEnvironment& other);
+  MaxBiasNormalEnvironment& operator=(const MaxBiasNormalEnvironment&) = delete;
+
+  StateIndex num_states() const noexcept override { return inner_->num_states(); }
+  std::span<const ActionIndex> actions(StateIndex s) const noexcept override {
+    return inner_->actions(s);
+  }
+  const std::vector<std::string>& state_names() const noexcept override {
+    return inner_->state_names();
+  }
+  const std::vector<std::string>& action_names() const noexcept override {
+    return inner_->action_names();
+  }
+  double discount() const noexcept override { return inner_->discount(); }
+  std::string name() const override { return "max-bias (normal rewards)"; }
+  StateIndex reset(Rng& rng) override { return inner_->reset(rng); }
+  StepResult step(int action, Rng& rng) override;
+  StateIndex observation() const noexcept override { return inner_->observation(); }
+  std::int64_t max_episode_steps() const noexcept override { return inner_->max_episode_steps(); }
+  void set_max_episode_steps(std::int64_t limit) override { inner_->set_max_episode_steps(limit); }
+  const Mdp* model() const noexcept override { return inner_->model(); }
+  std::unique_ptr<Environment> clone() const override {
+    return std::make_unique<MaxBiasNormalEnvironment>(*this);
+  }
+
+ private:
+  MaxBiasParams p_;
+  std::shared_ptr<const Mdp> model_;  // shared by the clones, which sample it
+  std::unique_ptr<Environment> inner_;
+  StateIndex b_ = 1;
+};
 
 /// Registers `max-bias`.
 void register_max_bias();

@@ -80,8 +80,8 @@ Result max_bias(const RunOptions& options) {
       {"task", "A: right → end (0), left → B (0); B: " + std::to_string(params.actions) +
                    " actions → end with reward ~ N(−0.1, 1); γ = 1"},
       {"reward noise",
-       "the 7-point Gauss–Hermite law of N(−0.1, 1) (same mean and variance, "
-       "moments equal up to the 13th)"},
+       "drawn from N(−0.1, 1) itself in the learner's environment; the exact model keeps the "
+       "expected reward −0.1 (the 7-point Gauss–Hermite law is compared below)"},
       {"methods", "Q-learning (§6.5), Double Q-learning (§6.7)"},
       {"exploration", "ε-greedy, ε = 0.1 (ties broken at random)"},
       {"step size", "α = 0.1"},
@@ -89,15 +89,16 @@ Result max_bias(const RunOptions& options) {
       {"episodes per run", std::to_string(kEpisodes)},
       {"runs", std::to_string(runs) + " (the book: " + grouped(kBookRuns) + ")"}};
 
-  const Mdp m = problems::max_bias(params);
-  const MdpEnvironment env(m);
+  // The learner's environment draws B's rewards from the normal itself (the book's setting);
+  // the finite model behind it keeps their expectation.
+  const problems::MaxBiasNormalEnvironment env(params);
   const std::vector<std::string> names{"Q-learning", "Double Q-learning"};
   const std::vector<std::string> algos{"q-learning", "double-q"};
   // The book says only that B has "many" actions; the sensitivity table below re-runs
   // Q-learning with other counts (at most kSensitivityRuns runs each).
   const int sensitivity_runs = std::min(runs, kSensitivityRuns);
   const double share = static_cast<double>(sensitivity_runs) / runs;
-  StageProgress progress(options, {1.0, 1.0, share, share, share, share});
+  StageProgress progress(options, {1.0, 1.0, share, share, share, share, 1.0});
   // left[k][e]: runs that went left from A in episode e (an episode through B has 2 steps).
   std::vector<std::vector<std::int64_t>> left;
   for (std::size_t k = 0; k < algos.size(); ++k) {
@@ -245,8 +246,7 @@ Result max_bias(const RunOptions& options) {
     for (std::size_t j = 0; j < kSensitivityActions.size() && !res.partial; ++j) {
       problems::MaxBiasParams q = params;
       q.actions = kSensitivityActions[j];
-      const Mdp mq = problems::max_bias(q);
-      const MdpEnvironment eq(mq);
+      const problems::MaxBiasNormalEnvironment eq(q);
       LearnerConfig config;
       config.algorithm = "q-learning";
       config.alpha = StepSize::constant(kAlpha);
@@ -272,12 +272,54 @@ Result max_bias(const RunOptions& options) {
       row(params.actions, left[0], runs);
     res.tables.push_back(std::move(sens));
   }
+  // The reward law: the normal itself against the 7-point Gauss–Hermite law of the explicit
+  // model (same mean and variance, thinner tails), Q-learning with the same runs and seed.
+  if (left.size() == 2 && !res.partial) {
+    const Mdp mgh = problems::max_bias(params);
+    const MdpEnvironment egh(mgh);
+    LearnerConfig config;
+    config.algorithm = "q-learning";
+    config.alpha = StepSize::constant(kAlpha);
+    config.exploration = Exploration::epsilon_greedy(Schedule::constant(kEpsilon));
+    ExperimentOptions o;
+    o.runs = runs;
+    o.seed = options.seed;
+    o.threads = options.threads;
+    o.episodes = kEpisodes;
+    if (auto staged = progress.run(2 + kSensitivityActions.size(), egh, config, o, res)) {
+      std::vector<std::int64_t> count(kEpisodes, 0);
+      for (const RunRecord& run : staged->runs)
+        for (int e = 0; e < kEpisodes; ++e)
+          count[static_cast<std::size_t>(e)] +=
+              run.episode_length[static_cast<std::size_t>(e)] == 2;
+      Table law;
+      law.id = "reward-law";
+      law.title = "Q-learning's % left from A by the law of B's rewards (" + std::to_string(runs) +
+                  " runs each)";
+      law.columns = {"B's rewards", "e=5", "e=10", "e=20", "e=50", "e=300"};
+      auto row = [&](const std::string& name, const std::vector<std::int64_t>& c) {
+        std::vector<Cell> r{text_cell(name)};
+        for (int e : {5, 10, 20, 50, 300}) {
+          const Summary p = proportion_estimate(c[static_cast<std::size_t>(e - 1)], runs);
+          r.push_back(Cell{
+              format_fixed(100 * p.mean, 1) + " ± " + format_fixed(100 * p.standard_error(), 1),
+              100 * p.mean});
+        }
+        law.rows.push_back(std::move(r));
+      };
+      row("N(−0.1, 1) drawn (the runs above)", left[0]);
+      row("7-point Gauss–Hermite law", count);
+      res.tables.push_back(std::move(law));
+    }
+  }
   res.notes.push_back(
       "The book's B has \"many\" actions without a number; mdplab (like Zhang's replication) uses "
       "10. The peak depends on it (see the table above).");
   res.notes.push_back(
-      "An explicit finite MDP cannot hold a continuous reward: B's rewards follow the 7-point "
-      "Gauss–Hermite distribution with the normal's mean and variance (problems/max_bias.hpp).");
+      "An explicit finite MDP cannot hold a continuous reward: the learner's environment draws "
+      "B's rewards from N(−0.1, 1) (problems::MaxBiasNormalEnvironment) while the exact model "
+      "keeps their expectation; the explicit 7-point Gauss–Hermite law, with thinner tails, "
+      "gives a smaller bias (the reward-law table).");
   res.seconds = clock.seconds();
   return res;
 }
