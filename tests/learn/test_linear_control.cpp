@@ -116,3 +116,27 @@ TEST_CASE("semi-gradient Sarsa with tile coding learns mountain car", "[learn][l
                                              {{"alpha", "0.5"}, {"epsilon", "0"}}, o);
   CHECK(r1.mean_episode_length() == len);
 }
+
+TEST_CASE("Sarsa(lambda) and true online Sarsa(lambda) learn mountain car", "[learn][linear]") {
+  // S&B Figures 12.10–12.11: with λ = 0.9 and 8 tilings, Sarsa(λ) with replacing traces and
+  // true online Sarsa(λ) reach well under 400 steps per episode within 50 episodes at
+  // α = 0.5/8 (the book's curves, averaged over the first 50 episodes, lie near 200–300
+  // steps); accumulating traces are the ones Figure 12.11 shows failing at such step sizes
+  // (here: about 9000 steps per episode). The same bound as for Sarsa above.
+  mdp::problems::MountainCarTask car(1.0, 10000);
+  mdp::VectorRunOptions o;
+  o.runs = 3;
+  o.seed = 2;
+  o.episodes = 50;
+  o.eval_episodes = 0;
+  for (const char* algo : {"sarsa-lambda-linear", "true-online-sarsa"}) {
+    mdp::ParameterValues v{{"alpha", "0.5"}, {"epsilon", "0"}};
+    if (std::string(algo) == "sarsa-lambda-linear") v["trace"] = "replacing";
+    const auto r = mdp::run_vector_experiment(car, mdp::vector_algorithm_info(algo), v, o);
+    const auto len = r.mean_episode_length();
+    double late = 0.0;
+    for (int e = 40; e < 50; ++e) late += len[e] / 10.0;
+    INFO(algo << ": first " << len[0] << ", episodes 41-50 " << late);
+    CHECK(late < 400.0);
+  }
+}

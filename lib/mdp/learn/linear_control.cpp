@@ -267,10 +267,12 @@ void LinearSarsaLambda::observe(const VectorTransition& t, Rng& rng) {
 TrueOnlineSarsa::TrueOnlineSarsa(const VectorEnvironment& env, const ParameterSet& p)
     : LinearControlLearner("true-online-sarsa", env, p), lambda_(p.real("lambda")) {
   z_.assign(w_.size(), 0.0);
+  is_live_.assign(w_.size(), 0);
 }
 
 void TrueOnlineSarsa::start_episode(std::span<const double> s0) {
-  std::fill(z_.begin(), z_.end(), 0.0);
+  for (int i : live_) z_[i] = 0.0, is_live_[i] = 0;
+  live_.clear();
   q_old_ = 0.0;
   featurise(s0, x_);
   pending_ = -1;
@@ -303,11 +305,27 @@ void TrueOnlineSarsa::observe(const VectorTransition& t, Rng& rng) {
   const double decay = gamma_ * lambda_;
   double zx = 0.0;
   for (std::size_t k = 0; k < x_.index.size(); ++k) zx += z_[block + x_.index[k]] * x_.value[k];
-  for (double& z : z_) z *= decay;
+  for (int i : live_) z_[i] *= decay;
   const double c = 1.0 - alpha * decay * zx;
-  for (std::size_t k = 0; k < x_.index.size(); ++k) z_[block + x_.index[k]] += c * x_.value[k];
+  for (std::size_t k = 0; k < x_.index.size(); ++k) {
+    const std::size_t i = block + x_.index[k];
+    if (!is_live_[i]) is_live_[i] = 1, live_.push_back(static_cast<int>(i));
+    z_[i] += c * x_.value[k];
+  }
   const double a1 = alpha * (delta + Q - q_old_), a2 = alpha * (Q - q_old_);
-  for (std::size_t i = 0; i < w_.size(); ++i) w_[i] += a1 * z_[i];
+  // Only weights with a trace move: a step costs the live traces, not every weight. A trace
+  // below 1e-12 is dropped (it would move its weight by less than α·δ·1e-12).
+  std::size_t keep = 0;
+  for (int i : live_) {
+    w_[i] += a1 * z_[i];
+    if (std::abs(z_[i]) < 1e-12) {
+      z_[i] = 0.0;
+      is_live_[i] = 0;
+    } else {
+      live_[keep++] = i;
+    }
+  }
+  live_.resize(keep);
   for (std::size_t k = 0; k < x_.index.size(); ++k) w_[block + x_.index[k]] -= a2 * x_.value[k];
   ++updates_;
   q_old_ = Qn;

@@ -159,6 +159,8 @@ class TrueOnlineSarsa final : public LinearControlLearner {
  private:
   double lambda_;
   std::vector<double> z_;
+  std::vector<int> live_;      // indices with a nonzero trace
+  std::vector<char> is_live_;  // membership of live_
   SparseFeatures x_, next_;
   double q_old_ = 0.0;
   int pending_ = -1;
