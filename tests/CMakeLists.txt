@@ -10,7 +10,7 @@ file(GLOB_RECURSE MDPLAB_UNIT_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/solve/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/env/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/learn/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/problems/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/sysid/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/sysid/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/approx/*.cpp)
 add_executable(mdplab_tests ${MDPLAB_UNIT_TEST_SOURCES})
 target_include_directories(mdplab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mdplab_tests PRIVATE
