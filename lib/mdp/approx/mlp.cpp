@@ -6,6 +6,10 @@
 
 #include "mdp/model/error.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace mdp {
 
 const char* to_string(Activation activation) noexcept {
@@ -52,6 +56,26 @@ std::vector<int> parse_layer_sizes(std::string_view text) {
 }
 
 namespace {
+
+// Keeps Eigen's matrix products on the calling thread for the scope. The library is built with
+// OpenMP, and Eigen then splits every large GEMM over all cores; mdplab parallelises across
+// independent runs instead, and on a shared machine the split made a 2×256 training step 7×
+// slower in wall time (bench_network). omp_set_num_threads changes only the calling thread's
+// setting, which is restored on exit, so nothing outside the network is affected.
+class MlpSerialScope {
+ public:
+#ifdef _OPENMP
+  MlpSerialScope() : saved_(omp_get_max_threads()) {
+    omp_set_num_threads(1);
+  }
+  ~MlpSerialScope() {
+    omp_set_num_threads(saved_);
+  }
+
+ private:
+  int saved_;
+#endif
+};
 
 // f(z) in place, element-wise.
 void mlp_activate(Activation a, Mlp::Matrix& z) {
@@ -141,6 +165,7 @@ const Mlp::Matrix& Mlp::forward(const Matrix& inputs) {
   if (inputs.rows() != shape_.inputs)
     throw InvalidArgument("network input has " + std::to_string(inputs.rows()) +
                           " rows, expected " + std::to_string(shape_.inputs));
+  const MlpSerialScope serial;
   activations_[0] = inputs;
   for (int l = 0; l < num_layers(); ++l) {
     Matrix& z = pre_[static_cast<std::size_t>(l)];
@@ -157,6 +182,7 @@ void Mlp::backward(const Matrix& output_gradient) {
   const Matrix& out = activations_.back();
   if (output_gradient.rows() != out.rows() || output_gradient.cols() != out.cols())
     throw InvalidArgument("output gradient shape does not match the last forward pass");
+  const MlpSerialScope serial;
   delta_ = output_gradient;
   for (int l = num_layers() - 1; l >= 0; --l) {
     const auto ul = static_cast<std::size_t>(l);
@@ -180,6 +206,7 @@ Mlp::Matrix Mlp::predict(const Matrix& inputs) const {
   if (inputs.rows() != shape_.inputs)
     throw InvalidArgument("network input has " + std::to_string(inputs.rows()) +
                           " rows, expected " + std::to_string(shape_.inputs));
+  const MlpSerialScope serial;
   Matrix y = inputs, z;
   for (int l = 0; l < num_layers(); ++l) {
     z.noalias() = weights(l) * y;
