@@ -7,6 +7,7 @@
 #include "mdp/lab/classic/gambler.hpp"
 #include "mdp/lab/classic/max_bias.hpp"
 #include "mdp/lab/classic/n_step.hpp"
+#include "mdp/lab/classic/overestimation.hpp"
 #include "mdp/lab/classic/policy_evaluation.hpp"
 #include "mdp/lab/classic/td_lambda.hpp"
 #include "mdp/lab/classic/td_vs_mc.hpp"
@@ -18,16 +19,10 @@ namespace {
 
 std::vector<ExperimentInfo>& registry() {
   // The book's, in its order; then mdplab's own.
-  static std::vector<ExperimentInfo> all{policy_evaluation_info(),
-                                         gambler_info(),
-                                         blackjack_info(),
-                                         td_vs_mc_info(),
-                                         cliff_info(),
-                                         max_bias_info(),
-                                         n_step_info(),
-                                         dyna_maze_info(),
-                                         td_lambda_info(),
-                                         cartpole_info()};
+  static std::vector<ExperimentInfo> all{
+      policy_evaluation_info(), gambler_info(), blackjack_info(), td_vs_mc_info(),  cliff_info(),
+      max_bias_info(),          n_step_info(),  dyna_maze_info(), td_lambda_info(), cartpole_info(),
+      overestimation_info()};
   return all;
 }
 
