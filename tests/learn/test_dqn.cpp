@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mdp/learn/dqn.hpp"
+#include "mdp/learn/mlp_q.hpp"
 #include "mdp/model/error.hpp"
 #include "support/chain_vector_environment.hpp"
 
@@ -166,4 +167,35 @@ TEST_CASE("dqn learns the corridor's optimal action values", "[learn][dqn]") {
         CHECK(learner.greedy_action(env.one_hot(st)) == 1);
       }
     }
+}
+
+TEST_CASE("mlp-q is online semi-gradient Q-learning and learns the corridor", "[learn][dqn]") {
+  // mlp-q is a Dqn with a memory of one and the target copied after every update: each
+  // gradient step must use exactly the transition just observed. Checked by the memory's
+  // contents, then by learning: as for DQN, every Q within 0.1 of Q* on the 6-state corridor
+  // (3 seeds; online SGD needs more steps than replay, hence 6,000).
+  const mdp::VectorAlgorithmInfo info = mdp::mlp_q_algorithm();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    CAPTURE(seed);
+    mdp::test::ChainVectorEnvironment env(6, 0.9, 50);
+    const mdp::ParameterSet p("learner 'mlp-q'", info.parameters,
+                              {{"network", "32"},
+                               {"gamma", "0.9"},
+                               {"learning_rate", "0.05"},
+                               {"epsilon_end", "0.1"},
+                               {"epsilon_decay_steps", "1000"}});
+    mdp::Rng init(seed, 0), rng(seed, 1);
+    const mdp::DqnSettings s = mdp::mlp_q_settings(p);
+    mdp::Dqn learner(env, s, init, "mlp-q");
+    CHECK(learner.algorithm() == "mlp-q");
+    dqn_test_train(learner, env, 6000, rng);
+    CHECK(learner.memory().size() == 1);
+    CHECK(learner.updates() == 6000);
+    for (int st = 0; st < 5; ++st) {
+      std::vector<double> q(2);
+      learner.action_values(env.one_hot(st), q);
+      CHECK(q[0] == Approx(mdp::test::chain_q_star(6, 0.9, st, 0)).margin(0.1));
+      CHECK(q[1] == Approx(mdp::test::chain_q_star(6, 0.9, st, 1)).margin(0.1));
+    }
+  }
 }

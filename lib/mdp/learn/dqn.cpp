@@ -8,8 +8,9 @@
 
 namespace mdp {
 
-Dqn::Dqn(const VectorEnvironment& env, DqnSettings settings, Rng& init)
+Dqn::Dqn(const VectorEnvironment& env, DqnSettings settings, Rng& init, std::string name)
     : settings_(std::move(settings)),
+      name_(std::move(name)),
       num_actions_(env.num_actions()),
       observation_size_(env.observation_size()),
       online_({env.observation_size(), settings_.hidden, env.num_actions(), settings_.activation,
@@ -33,6 +34,7 @@ Dqn::Dqn(const VectorEnvironment& env, DqnSettings settings, Rng& init)
 }
 
 std::string Dqn::algorithm() const {
+  if (!name_.empty()) return name_;
   return settings_.double_q ? "double-dqn" : "dqn";
 }
 

@@ -81,8 +81,9 @@ struct DqnStepTrace {
 class Dqn final : public VectorLearner {
  public:
   /// A learner for `env` with weights drawn from `init`; throws `InvalidArgument` for settings
-  /// out of domain.
-  Dqn(const VectorEnvironment& env, DqnSettings settings, Rng& init);
+  /// out of domain. `name` overrides the interface name (`mlp-q` is a `Dqn` with a memory of
+  /// one transition); empty: `dqn` or `double-dqn`.
+  Dqn(const VectorEnvironment& env, DqnSettings settings, Rng& init, std::string name = {});
 
   std::string algorithm() const override;
   void start_episode(std::span<const double> s0) override;
@@ -117,6 +118,7 @@ class Dqn final : public VectorLearner {
  private:
   void train_round(Rng& rng);
   DqnSettings settings_;
+  std::string name_;
   int num_actions_, observation_size_;
   Mlp online_, target_;
   std::unique_ptr<Optimizer> optimizer_;
