@@ -2,6 +2,7 @@
 
 #include "mdp/lab/classic/blackjack.hpp"
 #include "mdp/lab/classic/cartpole.hpp"
+#include "mdp/lab/classic/cartpole_dqn.hpp"
 #include "mdp/lab/classic/cliff.hpp"
 #include "mdp/lab/classic/dyna_maze.hpp"
 #include "mdp/lab/classic/gambler.hpp"
@@ -19,10 +20,19 @@ namespace {
 
 std::vector<ExperimentInfo>& registry() {
   // The book's, in its order; then mdplab's own.
-  static std::vector<ExperimentInfo> all{
-      policy_evaluation_info(), gambler_info(), blackjack_info(), td_vs_mc_info(),  cliff_info(),
-      max_bias_info(),          n_step_info(),  dyna_maze_info(), td_lambda_info(), cartpole_info(),
-      overestimation_info()};
+  static std::vector<ExperimentInfo> all{policy_evaluation_info(),
+                                         gambler_info(),
+                                         blackjack_info(),
+                                         td_vs_mc_info(),
+                                         cliff_info(),
+                                         max_bias_info(),
+                                         n_step_info(),
+                                         dyna_maze_info(),
+                                         td_lambda_info(),
+                                         cartpole_info(),
+                                         overestimation_info(),
+                                         cartpole_dqn_info(),
+                                         cartpole_dqn_report_info()};
   return all;
 }
 
