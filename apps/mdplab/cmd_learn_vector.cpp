@@ -6,8 +6,12 @@
 #include <iostream>
 
 #include "learn_vector.hpp"
+
+#include <optional>
+
 #include "mdp/experiment/vector_run.hpp"
 #include "mdp/lab/vector_learn_report.hpp"
+#include "mdp/learn/dqn.hpp"
 #include "mdp/learn/linear_control.hpp"
 #include "mdp/learn/vector_catalogue.hpp"
 #include "mdp/model/error.hpp"
@@ -34,6 +38,11 @@ void add_vector_learn_options(CLI::App* cmd, VectorLearnFlags& f) {
       cmd, f, "features",
       "Approximate learners: features of the observation — tiles:tilings=8,tiles=8[,size=S], "
       "fourier:order=3, poly:degree=2 or onehot:bins=10");
+  add_vector_setting_flag(cmd, f, "network", "Network learners: hidden-layer widths, e.g. 256,256");
+  add_vector_setting_flag(cmd, f, "preset",
+                          "dqn, double-dqn: standard (SB3 zoo CartPole-v1, 50,000 steps) or "
+                          "report (the cart-pole report's Algorithm 1, 250 episodes); explicit "
+                          "settings override it");
   f.o_eval_every = cmd->add_option("--eval-every", f.eval_every,
                                    "Approximate learners: evaluate the greedy policy every N "
                                    "training episodes (and at the end)")
@@ -128,11 +137,20 @@ void run_vector_learn(const ModelOptions& model, const std::string& algo, const 
   o.threads = lo.threads;
   o.eval_every = f.o_eval_every->count() ? f.eval_every : 0;
   o.eval_episodes = f.eval_episodes;
-  const bool step_mode = req.steps.has_value();
+  // A DQN preset carries its training budget (the zoo's 50,000 steps, the report's 250
+  // episodes) unless --steps or --episodes is given.
+  std::optional<std::int64_t> preset_steps, preset_episodes;
+  if (mdp::find_parameter(info.parameters, "preset") && !req.steps && !req.episodes) {
+    const std::string preset = values.count("preset") ? values.at("preset") : "standard";
+    preset_steps = mdp::dqn_preset_steps(preset);
+    preset_episodes = mdp::dqn_preset_episodes(preset);
+  }
+  const bool step_mode = req.steps.has_value() || preset_steps.has_value();
   if (step_mode)
-    o.steps = *req.steps;
+    o.steps = req.steps ? *req.steps : *preset_steps;
   else
-    o.episodes = req.episodes ? *req.episodes : mdp::lab::kDefaultEpisodes;
+    o.episodes = req.episodes ? *req.episodes
+                              : (preset_episodes ? *preset_episodes : mdp::lab::kDefaultEpisodes);
   const std::int64_t budget = step_mode ? o.steps : o.episodes;
 
   Progress progress("learning");

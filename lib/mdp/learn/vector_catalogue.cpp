@@ -1,6 +1,8 @@
 #include "mdp/learn/vector_catalogue.hpp"
 
+#include "mdp/learn/dqn.hpp"
 #include "mdp/learn/linear_control.hpp"
+#include "mdp/learn/mlp_q.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp {
@@ -12,7 +14,8 @@ const std::vector<VectorAlgorithmInfo>& vector_algorithms() {
       v.insert(v.end(), more.begin(), more.end());
     };
     append(linear_control_algorithms());
-    // The network learners (mlp-q, distill, nfq, dqn, double-dqn) append theirs here.
+    // The network learners.
+    append({mlp_q_algorithm(), dqn_algorithm(false), dqn_algorithm(true)});
     return v;
   }();
   return all;
