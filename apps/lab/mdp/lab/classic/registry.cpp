@@ -2,11 +2,13 @@
 
 #include "mdp/lab/classic/blackjack.hpp"
 #include "mdp/lab/classic/cartpole.hpp"
+#include "mdp/lab/classic/cartpole_dqn.hpp"
 #include "mdp/lab/classic/cliff.hpp"
 #include "mdp/lab/classic/dyna_maze.hpp"
 #include "mdp/lab/classic/gambler.hpp"
 #include "mdp/lab/classic/max_bias.hpp"
 #include "mdp/lab/classic/n_step.hpp"
+#include "mdp/lab/classic/overestimation.hpp"
 #include "mdp/lab/classic/policy_evaluation.hpp"
 #include "mdp/lab/classic/td_lambda.hpp"
 #include "mdp/lab/classic/td_vs_mc.hpp"
@@ -27,7 +29,10 @@ std::vector<ExperimentInfo>& registry() {
                                          n_step_info(),
                                          dyna_maze_info(),
                                          td_lambda_info(),
-                                         cartpole_info()};
+                                         cartpole_info(),
+                                         overestimation_info(),
+                                         cartpole_dqn_info(),
+                                         cartpole_dqn_report_info()};
   return all;
 }
 
