@@ -61,3 +61,15 @@ if(NOT MDPLAB_SANITIZE)
                    -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
 endif()
+
+# mdplab play reads moves from stdin: a scripted game (an invalid word, then every cell in
+# order, so taken cells are refused and asked again) must end with a result, and end of input
+# (Ctrl-D) must leave the game cleanly.
+add_test(NAME "cli: mdplab play tic-tac-toe, a scripted game through stdin"
+         COMMAND sh -c "printf 'hello\\n1\\n2\\n3\\n4\\n5\\n6\\n7\\n8\\n9\\n' | $<TARGET_FILE:mdplab_app> play tic-tac-toe --against random --seed 3 --format json")
+set_tests_properties("cli: mdplab play tic-tac-toe, a scripted game through stdin" PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"result\": \"(human|computer|draw)\"")
+add_test(NAME "cli: mdplab play tic-tac-toe, Ctrl-D quits"
+         COMMAND sh -c "printf '5\\n' | $<TARGET_FILE:mdplab_app> play tic-tac-toe --as x")
+set_tests_properties("cli: mdplab play tic-tac-toe, Ctrl-D quits" PROPERTIES
+                     PASS_REGULAR_EXPRESSION "Game abandoned")

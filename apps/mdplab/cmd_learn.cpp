@@ -5,15 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "cli.hpp"
 #include "commands.hpp"
 #include "learner_options.hpp"
+#include "mdp/env/afterstate_environment.hpp"
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/experiment/metrics.hpp"
 #include "mdp/experiment/run.hpp"
+#include "mdp/lab/afterstate_file.hpp"
 #include "mdp/lab/learn_report.hpp"
 #include "mdp/learn/learner.hpp"
 #include "mdp/model/error.hpp"
@@ -29,6 +32,7 @@ struct LearnArgs {
   LearnerOptions learner;
   bool no_reference = false;
   bool render = false;
+  std::string save;
   Format format = Format::text;
 };
 
@@ -37,6 +41,10 @@ void run_learn(LearnArgs& a) {
   const LearnerOptions& lo = a.learner;
   check_used(info, lo.params, lo.given());
   LoadedModel lm = load_model(a.model);
+  if (!a.save.empty() && (a.algo != "td0-afterstate" || !lm.afterstates))
+    throw mdp::InvalidArgument(
+        "--save writes learned afterstate values: it needs --algo td0-afterstate on a game "
+        "with afterstates (tic-tac-toe)");
   if (a.format == Format::text) print_notes(lm);
   const std::optional<mdp::Mdp> regammaed = regamma(lm.mdp, given_gamma(lo));
   const mdp::Mdp& m = regammaed ? *regammaed : lm.mdp;
@@ -45,7 +53,12 @@ void run_learn(LearnArgs& a) {
   const std::int64_t budget = training.budget;
   const std::int64_t limit = training.limit;
 
-  mdp::MdpEnvironment env(std::make_shared<const mdp::MdpSampler>(m), limit);
+  auto sampler = std::make_shared<const mdp::MdpSampler>(m);
+  mdp::MdpEnvironment env(sampler, limit);
+  // Games give their afterstates (td0-afterstate needs them); the runs use that environment.
+  std::optional<mdp::MdpAfterstateEnvironment> game;
+  if (lm.afterstates) game.emplace(sampler, lm.afterstates, limit);
+  const mdp::Environment& prototype = game ? static_cast<const mdp::Environment&>(*game) : env;
   std::vector<std::string> notes;
   if (!env.sampler()->start_note().empty()) notes.push_back(env.sampler()->start_note());
   if (training.limit_default)
@@ -91,7 +104,7 @@ void run_learn(LearnArgs& a) {
                     fmt::format("{} / {} {}", done, total, step_mode ? "steps" : "episodes"));
     return !interrupted();
   };
-  const mdp::ExperimentResult result = mdp::run_experiment(env, config, o);
+  const mdp::ExperimentResult result = mdp::run_experiment(prototype, config, o);
   progress.clear();
 
   std::optional<mdp::MetricsSummary> summary;
@@ -113,6 +126,15 @@ void run_learn(LearnArgs& a) {
   report.optimistic = is_optimistic(m, config.gamma ? *config.gamma : m.discount(), limit,
                                     config.initial_value.value);
   report.render = a.render;
+  if (!a.save.empty() && !result.runs.empty() && result.runs[0].complete) {
+    std::ofstream out(a.save);
+    out << mdp::lab::afterstate_values_text(
+        m, *lm.afterstates, result.runs[0].q,
+        fmt::format("mdplab learn --algo td0-afterstate: run 1 of {}, seed {}, {} {}\n{}",
+                    result.runs.size(), lo.seed, budget, step_mode ? "steps" : "episodes",
+                    m.name()));
+    if (!out) throw mdp::InvalidArgument("--save: cannot write '" + a.save + "'");
+  }
   if (a.format == Format::json)
     std::cout << learn_json(report).dump(2) << '\n';
   else
@@ -135,6 +157,9 @@ void add_learn_command(CLI::App& app) {
   add_learner_options(cmd, args->learner);
   cmd->add_flag("--render", args->render,
                 "Grid problems: draw the learned values and greedy policy (and the exact ones)");
+  cmd->add_option("--save", args->save,
+                  "td0-afterstate on a game: write run 1's afterstate values to FILE (for mdplab "
+                  "play tic-tac-toe --against learned:FILE)");
   cmd->add_flag("--no-reference", args->no_reference,
                 "Do not solve the model exactly (no errors are reported)");
   add_format_option(cmd, args->format);

@@ -18,5 +18,7 @@ void add_pendulum_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
 void add_experiment_cartpole_command(CLI::App& app);
 void add_walkthrough_command(CLI::App& app);
+// `mdplab play`: tic-tac-toe against the computer.
+void add_play_command(CLI::App& app);
 
 }  // namespace mdplab

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   mdplab::add_experiment_command(app);  // before cartpole, which joins it as a subcommand
   mdplab::add_experiment_cartpole_command(app);
   mdplab::add_walkthrough_command(app);
+  mdplab::add_play_command(app);
   mdplab::install_interrupt_handler();
   try {
     app.parse(argc, argv);

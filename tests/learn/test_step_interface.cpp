@@ -58,6 +58,7 @@ TEST_CASE("a loop owned by the caller gives what run_episode gives, for every le
   const mdp::Mdp m = mdptest::problem("gridworld:map=sb-4.1");
   for (const auto& info : mdp::algorithms()) {
     INFO(info.name);
+    if (info.needs_afterstates) continue;  // a game's learner: tests/learn/test_td_afterstate.cpp
     mdp::MdpEnvironment env1(m), env2(m);
     const mdp::LearnerConfig c = config_for(info.name, m);
     auto a = mdp::make_learner(c, env1), b = mdp::make_learner(c, env2);

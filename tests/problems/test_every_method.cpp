@@ -37,7 +37,7 @@ std::vector<std::string> specs() {
 // LP runs on a smaller instance of the same problem (and the hidden test below runs the
 // defaults on request: mdplab_tests "[.lp-defaults]").
 bool lp_too_slow(const std::string& spec) {
-  return spec.rfind("car-rental", 0) == 0 || spec == "random";
+  return spec.rfind("car-rental", 0) == 0 || spec == "random" || spec == "tank-duel";
 }
 
 void solve_with_every_method(const std::string& spec, bool full_lp) {
@@ -92,7 +92,8 @@ TEST_CASE("every problem solves with vi gs pi mpi and lp and they agree", "[prob
   for (const auto& spec : specs()) solve_with_every_method(spec, false);
   // The LP where the defaults are too slow: the same problems, smaller.
   for (const char* spec : {"car-rental:max_cars=8,max_move=3",
-                           "car-rental:variant=ex4.7,max_cars=8", "random:states=200"})
+                           "car-rental:variant=ex4.7,max_cars=8", "random:states=200",
+                           "tank-duel:hp=1"})
     solve_with_every_method(spec, true);
 }
 

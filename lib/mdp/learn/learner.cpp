@@ -9,6 +9,7 @@
 #include "mdp/learn/monte_carlo_prediction.hpp"
 #include "mdp/learn/n_step_sarsa.hpp"
 #include "mdp/learn/offline_lambda_return.hpp"
+#include "mdp/learn/td_afterstate.hpp"
 #include "mdp/learn/td_control.hpp"
 #include "mdp/learn/td_lambda.hpp"
 #include "mdp/learn/td_prediction.hpp"
@@ -38,6 +39,7 @@ const std::vector<AlgorithmInfo>& algorithms() {
       SarsaLambda::algorithm(),
       WatkinsQLambda::algorithm(),
       DynaQ::algorithm(),
+      Td0Afterstate::algorithm(),
   };
   return all;
 }

@@ -52,6 +52,7 @@ struct AlgorithmInfo {
   LearnerKind kind = LearnerKind::control;  ///< prediction or control
   bool episodic_only = false;               ///< needs episodes that end (Monte Carlo methods)
   bool needs_exploring_starts = false;      ///< needs `Environment::reset_to`
+  bool needs_afterstates = false;           ///< needs an `AfterstateEnvironment` (a game)
   /// The settings it reads (see `learner_parameter`); any other key is refused.
   std::vector<ParameterSpec> parameters;
   /// Makes the learner.
@@ -105,6 +106,10 @@ struct LearnerConfig {
   /// Dropping changes each later update of that entry by at most
   /// α·|δ|·cutoff/(1 − γλ) in total — 1e-12 is far below any statistical error.
   double trace_cutoff = 1e-12;
+  /// td0-afterstate: whether to back up the afterstate before an exploratory move (false: the
+  /// book's learner, S&B Figure 1.1, whose values converge to optimal play; true: to the values
+  /// of the ε-greedy policy, Exercise 1.4).
+  bool learn_from_exploration = false;
 };
 
 /// What one episode did.

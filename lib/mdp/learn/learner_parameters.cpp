@@ -99,6 +99,15 @@ const ParameterSpec& initial_value() {
   return p;
 }
 
+const ParameterSpec& learn_exploratory() {
+  static const ParameterSpec p(
+      "learn-exploratory", "false",
+      "back up the afterstate before an exploratory move too (false: the book's learner, "
+      "values of optimal play; true: values of the ε-greedy policy, S&B Exercise 1.4)",
+      ParameterType::boolean);
+  return p;
+}
+
 }  // namespace learner_parameter
 
 LearnerConfig learner_config(const AlgorithmInfo& info, const ParameterValues& settings,
@@ -120,6 +129,8 @@ LearnerConfig learner_config(const AlgorithmInfo& info, const ParameterValues& s
                         ? Exploration::softmax(Schedule::parse(p.text("temperature")), clock)
                         : Exploration::epsilon_greedy(Schedule::parse(p.text("epsilon")), clock);
   }
+  else if (declared("epsilon"))  // ε-greedy only (td0-afterstate)
+    c.exploration = Exploration::epsilon_greedy(Schedule::parse(p.text("epsilon")), clock);
   if (declared("lambda")) c.lambda = p.real("lambda");
   if (declared("n")) c.n = static_cast<int>(p.integer("n"));
   if (declared("planning")) c.planning_steps = static_cast<int>(p.integer("planning"));
@@ -128,6 +139,7 @@ LearnerConfig learner_config(const AlgorithmInfo& info, const ParameterValues& s
   if (declared("trace"))
     c.trace = p.text("trace") == "replacing" ? TraceKind::replacing : TraceKind::accumulating;
   if (declared("initial-value")) c.initial_value = p.real("initial-value");
+  if (declared("learn-exploratory")) c.learn_from_exploration = p.boolean("learn-exploratory");
   return c;
 }
 

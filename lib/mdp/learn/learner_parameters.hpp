@@ -40,6 +40,8 @@ const ParameterSpec& dyna_model();
 const ParameterSpec& trace();
 /// `initial-value`: the initial V and Q of non-terminal states (optimistic values, S&B §2.6).
 const ParameterSpec& initial_value();
+/// `learn-exploratory`: td0-afterstate backs up before exploratory moves too (S&B Ex. 1.4).
+const ParameterSpec& learn_exploratory();
 
 }  // namespace learner_parameter
 

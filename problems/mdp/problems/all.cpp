@@ -11,6 +11,8 @@
 #include "mdp/problems/random_mdp.hpp"
 #include "mdp/problems/random_walk.hpp"
 #include "mdp/problems/recycling_robot.hpp"
+#include "mdp/problems/tank_duel.hpp"
+#include "mdp/problems/tic_tac_toe.hpp"
 #include "mdp/problems/windy_gridworld.hpp"
 
 namespace mdp::problems {
@@ -28,6 +30,8 @@ void register_all_problems() {
   register_max_bias();
   register_random_mdp();
   register_pendulum();
+  register_tic_tac_toe();
+  register_tank_duel();
 }
 
 }  // namespace mdp::problems

@@ -8,11 +8,13 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "mdp/env/afterstate_environment.hpp"
 #include "mdp/model/mdp.hpp"
 #include "mdp/util/parameters.hpp"
 
@@ -84,6 +86,9 @@ struct GridLayout {
 struct Problem {
   Mdp mdp;                         ///< the model
   std::optional<GridLayout> grid;  ///< present for grid problems
+  /// Present for games whose actions have afterstates (tic-tac-toe, the tank duel): what
+  /// `td0-afterstate` learns values of.
+  std::shared_ptr<const AfterstateMap> afterstates{};
 };
 
 /// Builds a problem from its parameters.

@@ -14,7 +14,9 @@ LoadedModel load_model(const ModelSource& o) {
           "a discount applies to model files; a problem takes its discount as a parameter "
           "(e.g. NAME:gamma=0.9)");
     auto p = problems::make_problem(o.problem);
-    return LoadedModel{std::move(p.mdp), std::move(p.grid), {}, o.problem, false};
+    LoadedModel lm{std::move(p.mdp), std::move(p.grid), {}, o.problem, false};
+    lm.afterstates = std::move(p.afterstates);
+    return lm;
   }
   CassandraReadOptions ro;
   ro.row_sum_tolerance = o.file_row_tolerance;

@@ -4,6 +4,7 @@
 /// read or built from it, with what its reader had to say.
 
 #include <cstddef>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -30,6 +31,8 @@ struct LoadedModel {
   std::vector<std::string> notes;            ///< warnings and remarks (file:line: ...)
   std::string source;                        ///< the file name or problem spec
   bool is_pomdp = false;                     ///< read from a POMDP file
+  /// Games: the afterstate of each row (see `problems::Problem::afterstates`).
+  std::shared_ptr<const AfterstateMap> afterstates{};
 };
 
 /// Reads or builds the model. Throws `InvalidArgument` unless exactly one source is given or

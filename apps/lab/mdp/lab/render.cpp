@@ -10,6 +10,7 @@
 #include <limits>
 #include <ostream>
 
+#include "mdp/lab/game_render.hpp"
 #include "mdp/solve/q_values.hpp"
 
 namespace mdp::lab {
@@ -268,6 +269,13 @@ std::string render_grid(const mdp::Mdp& m, const mdp::problems::GridLayout& g,
 
 void render_solution(std::ostream& out, const LoadedModel& model, const mdp::Solution& sol,
                      const RenderStyle& style) {
+  if (is_tic_tac_toe(model.mdp)) {
+    const double tol = mdp::optimal_action_tolerance(sol.value, sol.error_bound);
+    out << '\n'
+        << render_tic_tac_toe_values(model.mdp, sol.value,
+                                     mdp::optimal_actions(model.mdp, sol.value, tol));
+    return;
+  }
   if (!model.grid) {
     out << "\n(--render: this model has no grid layout; only grid problems are drawn)\n";
     return;

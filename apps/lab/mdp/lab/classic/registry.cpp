@@ -9,7 +9,9 @@
 #include "mdp/lab/classic/n_step.hpp"
 #include "mdp/lab/classic/policy_evaluation.hpp"
 #include "mdp/lab/classic/td_lambda.hpp"
+#include "mdp/lab/classic/tank_duel.hpp"
 #include "mdp/lab/classic/td_vs_mc.hpp"
+#include "mdp/lab/classic/tic_tac_toe.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp::classic {
@@ -27,7 +29,9 @@ std::vector<ExperimentInfo>& registry() {
                                          n_step_info(),
                                          dyna_maze_info(),
                                          td_lambda_info(),
-                                         cartpole_info()};
+                                         cartpole_info(),
+                                         tic_tac_toe_info(),
+                                         tank_duel_info()};
   return all;
 }
 
