@@ -57,9 +57,14 @@ struct TankDuelOptions {
 
 /// One non-terminal state of the duel.
 struct TankDuelState {
-  int ax = 0, ay = 0, ah = 0;  ///< the agent's cell and heading (0 N, 1 E, 2 S, 3 W)
-  int ox = 0, oy = 0, oh = 0;  ///< the opponent's
-  int ahp = 0, ohp = 0;        ///< hit points
+  int ax = 0;   ///< the agent's column
+  int ay = 0;   ///< the agent's row
+  int ah = 0;   ///< the agent's heading (0 N, 1 E, 2 S, 3 W)
+  int ox = 0;   ///< the opponent's column
+  int oy = 0;   ///< the opponent's row
+  int oh = 0;   ///< the opponent's heading
+  int ahp = 0;  ///< the agent's hit points
+  int ohp = 0;  ///< the opponent's hit points
 };
 
 /// The state named `name` (or an afterstate `after:NAME`), or nothing for a terminal state or a
