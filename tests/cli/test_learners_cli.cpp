@@ -12,7 +12,7 @@ TEST_CASE("mdplab learners lists every algorithm with its parameters", "[cli][le
   auto j = run_mdplab({"learners", "--format", "json"});
   REQUIRE(j.exit_code == 0);
   const auto list = nlohmann::json::parse(j.out);
-  REQUIRE(list.size() == 19);
+  REQUIRE(list.size() == 20);  // the 19 tabular learners of the book and td0-afterstate (§1.5)
   bool found = false;
   for (const auto& a : list) {
     CHECK(a.contains("title"));
