@@ -11,7 +11,9 @@
 #include "mdp/lab/classic/overestimation.hpp"
 #include "mdp/lab/classic/policy_evaluation.hpp"
 #include "mdp/lab/classic/td_lambda.hpp"
+#include "mdp/lab/classic/tank_duel.hpp"
 #include "mdp/lab/classic/td_vs_mc.hpp"
+#include "mdp/lab/classic/tic_tac_toe.hpp"
 #include "mdp/model/error.hpp"
 
 namespace mdp::classic {
@@ -32,7 +34,9 @@ std::vector<ExperimentInfo>& registry() {
                                          cartpole_info(),
                                          overestimation_info(),
                                          cartpole_dqn_info(),
-                                         cartpole_dqn_report_info()};
+                                         cartpole_dqn_report_info(),
+                                         tic_tac_toe_info(),
+                                         tank_duel_info()};
   return all;
 }
 
