@@ -110,3 +110,31 @@ TEST_CASE("row sums use the 1e-9 tolerance", "[model]") {
   c.add_transition(1, 0, 1, 1.0, 0.0);
   CHECK_THROWS_AS(c.build(), ModelError);
 }
+
+TEST_CASE("offset arrays that decrease and rise again are refused before they are walked",
+          "[model]") {
+  // Three states, two rows: offsets [0, 2, 1, 2] end at R = 2, but state b's range [2, 1) runs
+  // backwards (offsets like [0, 5, 2] would make state a's loop read past the row arrays).
+  auto data = [] {
+    MdpData d;
+    d.state_names = {"a", "b", "c"};
+    d.action_names = {"x"};
+    d.state_rows = {0, 2, 1, 2};
+    d.row_action = {0, 0};
+    d.row_nonzeros = {0, 1, 2};
+    d.next_state = {0, 1};
+    d.probability = {1.0, 1.0};
+    d.reward = {0.0, 0.0};
+    d.discount = 0.9;
+    return d;
+  };
+  CHECK_THROWS_WITH(Mdp(data()), Catch::Contains("state row offsets decrease at state 'b'"));
+  // Row offsets [0, 2, 1]: they end at NNZ = 1, but row 0 would claim nonzeros 0 and 1.
+  MdpData d = data();
+  d.state_rows = {0, 1, 2, 2};
+  d.row_nonzeros = {0, 2, 1};
+  d.next_state = {0};
+  d.probability = {1.0};
+  d.reward = {0.0};
+  CHECK_THROWS_WITH(Mdp(d), Catch::Contains("row nonzero offsets decrease at row 1"));
+}

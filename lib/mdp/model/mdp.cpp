@@ -74,11 +74,20 @@ Mdp::Mdp(MdpData data, double row_sum_tolerance) : d_(std::move(data)) {
       d_.reward.size() != nnz)
     fail("the transition arrays have inconsistent sizes");
 
+  // Both offset arrays are checked to be non-decreasing before any loop walks them: with the
+  // ends matching the array sizes, that keeps every index in range (a decrease followed by a
+  // rise, [0, 5, 2], would otherwise read past the row arrays).
+  for (std::size_t s = 0; s < S; ++s)
+    if (d_.state_rows[s + 1] < d_.state_rows[s])
+      fail("state row offsets decrease at state '" + d_.state_names[s] + "'");
+  for (std::size_t k = 0; k < R; ++k)
+    if (d_.row_nonzeros[k + 1] < d_.row_nonzeros[k])
+      fail("row nonzero offsets decrease at row " + std::to_string(k));
+
   const auto A = static_cast<ActionIndex>(d_.action_names.size());
   std::vector<RowIndex> last_row_of_action(d_.action_names.size(), -1);
   for (std::size_t s = 0; s < S; ++s) {
     const RowIndex b = d_.state_rows[s], e = d_.state_rows[s + 1];
-    if (e < b) fail("state row offsets decrease at state '" + d_.state_names[s] + "'");
     for (RowIndex k = b; k < e; ++k) {
       const ActionIndex a = d_.row_action[k];
       if (a < 0 || a >= A)
