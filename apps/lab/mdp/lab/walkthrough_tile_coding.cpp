@@ -108,7 +108,7 @@ Narration narrate_tile_coding(const TileCodingWalkthroughOptions& o) {
                 std::to_string(n) + ")[R + q(S',A') - q(S,A)] x(S,A)\n";
   upd.noun = "lines";
   auto line = [&](std::string text, nlohmann::json data) {
-    upd.steps.push_back({std::move(text) + "\n", std::move(data)});
+    upd.steps.push_back({std::move(text) + "\n", std::move(data), std::nullopt});
   };
   line("S' = (" + num(next.x, 8) + ", " + num(next.v, 8) + ")" + (terminal ? " (the goal)" : "") +
            ", R = -1",

@@ -249,12 +249,13 @@ Result cartpole_dqn(const RunOptions& options) {
       const CpdRun& r = out[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
       reached[static_cast<std::size_t>(k)] += r.solved_at > 0;
       bias[static_cast<std::size_t>(k)].push_back(r.over.bias);
-      per_run.rows.push_back(
-          {number_cell(i), text_cell(names[static_cast<std::size_t>(k)]),
-           r.solved_at > 0 ? number_cell(static_cast<double>(r.solved_at), 6, 0) : text_cell("never"),
-           number_cell(r.eval.back(), 4, 1), number_cell(r.over.predicted, 4, 2),
-           number_cell(r.over.obtained, 4, 2), number_cell(r.over.bias, 4, 2),
-           number_cell(static_cast<double>(r.updates), 8, 0), number_cell(r.seconds, 3, 1)});
+      per_run.rows.push_back({number_cell(i), text_cell(names[static_cast<std::size_t>(k)]),
+                              r.solved_at > 0 ? number_cell(static_cast<double>(r.solved_at), 6, 0)
+                                              : text_cell("never"),
+                              number_cell(r.eval.back(), 4, 1), number_cell(r.over.predicted, 4, 2),
+                              number_cell(r.over.obtained, 4, 2), number_cell(r.over.bias, 4, 2),
+                              number_cell(static_cast<double>(r.updates), 8, 0),
+                              number_cell(r.seconds, 3, 1)});
     }
   }
   res.tables.push_back(std::move(per_run));
@@ -363,7 +364,8 @@ Result cartpole_dqn_report(const RunOptions& options) {
         const std::int64_t d = ++done;
         if (options.on_progress) {
           const std::lock_guard lock(progress_mutex);
-          if (!options.on_progress(static_cast<double>(d) / (static_cast<double>(runs) * episodes)))
+          if (!options.on_progress(static_cast<double>(d) /
+                                   (static_cast<double>(runs) * static_cast<double>(episodes))))
             stop = true;
         }
       }
