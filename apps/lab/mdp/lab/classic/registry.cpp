@@ -6,6 +6,7 @@
 #include "mdp/lab/classic/dyna_maze.hpp"
 #include "mdp/lab/classic/gambler.hpp"
 #include "mdp/lab/classic/max_bias.hpp"
+#include "mdp/lab/classic/mountain_car.hpp"
 #include "mdp/lab/classic/n_step.hpp"
 #include "mdp/lab/classic/policy_evaluation.hpp"
 #include "mdp/lab/classic/td_lambda.hpp"
@@ -27,6 +28,7 @@ std::vector<ExperimentInfo>& registry() {
                                          n_step_info(),
                                          dyna_maze_info(),
                                          td_lambda_info(),
+                                         mountain_car_info(),
                                          cartpole_info()};
   return all;
 }
