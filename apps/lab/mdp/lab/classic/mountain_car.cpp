@@ -13,8 +13,8 @@ namespace mdp::classic {
 
 namespace {
 
-constexpr int kMcarBookRuns = 100;  // Figure 10.2 averages 100 runs
-constexpr int kMcarDefaultRuns = 10;
+constexpr int kMcarBookRuns = 100;     // Figure 10.2 averages 100 runs
+constexpr int kMcarDefaultRuns = 100;  // the book's count: about 8 s on 2 cores
 constexpr int kMcarEpisodes = 500;
 constexpr std::int64_t kMcarEpisodeLimit = 10'000;  // the book has none; a safety cap
 constexpr int kMcarEvalEpisodes = 100;              // greedy flights per run at the end
@@ -51,7 +51,7 @@ ExperimentInfo mountain_car_info() {
       "compared with the greedy policy of a 200×200 grid model of the true dynamics, solved "
       "exactly (the reference of issue 14).";
   i.default_runs = kMcarDefaultRuns;
-  i.typical_time = "about 10 s (3 s of it the grid reference)";
+  i.typical_time = "about 8 s (3 s of it the grid reference)";
   i.published = {as_published(kMcarEnd05),
                  as_published(kMcarEnd01),
                  {"the first episode", "more than 428 steps", PublishedKind::exact,
@@ -100,9 +100,10 @@ Result mountain_car(const RunOptions& options) {
     o.eval_at_end = true;
     if (options.on_progress)
       o.on_progress = [&, k](std::int64_t done, std::int64_t total) {
-        return options.on_progress((static_cast<double>(k) +
-                                    static_cast<double>(done) / std::max<std::int64_t>(total, 1)) /
-                                   stages);
+        return options.on_progress(
+            (static_cast<double>(k) +
+             static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1))) /
+            stages);
       };
     ParameterValues v{{"alpha", format_number(kMcarAlphas[k], 6)},
                       {"epsilon", "0"},
@@ -204,7 +205,9 @@ Result mountain_car(const RunOptions& options) {
     if (options.on_progress)
       go.observer = [&](std::int64_t done, std::int64_t total) {
         return options.on_progress(
-            (stages - 1.0 + static_cast<double>(done) / std::max<std::int64_t>(total, 1)) / stages);
+            (stages - 1.0 +
+             static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1))) /
+            stages);
       };
     const problems::MountainCarGrid grid = problems::solve_mountain_car_grid(go);
     if (grid.partial) {
@@ -225,7 +228,7 @@ Result mountain_car(const RunOptions& options) {
       rt.rows.push_back({text_cell("exact grid " + std::to_string(kMcarGridCells) + "×" +
                                    std::to_string(kMcarGridCells)),
                          number_cell(ref.steps.mean, 4), number_cell(ref.steps.ci95, 3),
-                         number_cell(ref.success_rate, 4), number_cell(ref.flights)});
+                         number_cell(ref.success_rate, 4), number_cell(ref.flights, 6, 0)});
       res.checks.push_back(info_row(
           "grid-value-at-start", "grid model: −V* at the start cells against its flown steps",
           format_fixed(predicted, 2) + " (certified ±" +
@@ -252,7 +255,8 @@ Result mountain_car(const RunOptions& options) {
         success.push_back(n ? ok / n : 0.0);
         rt.rows.push_back({text_cell("Sarsa " + mcar_alpha_name(kMcarAlphas[k]) + ", greedy"),
                            number_cell(finals.back().mean, 4), number_cell(finals.back().ci95, 3),
-                           number_cell(success.back(), 4), number_cell(n * kMcarEvalEpisodes)});
+                           number_cell(success.back(), 4),
+                           number_cell(n * kMcarEvalEpisodes, 6, 0)});
         if (n && finals.back().mean < best_mean) best_mean = finals.back().mean, best = k;
       }
       res.tables.push_back(std::move(rt));
@@ -269,6 +273,27 @@ Result mountain_car(const RunOptions& options) {
             "issue 14: the exact-grid reference",
             "holds if its runs' mean is at most 10% above the reference and every flight reaches "
             "the goal"));
+      }
+      // The single best run of that α: what one learner achieved, not the average learner.
+      if (!finals.empty() && finals[best].n > 0) {
+        double run_best = 1e300;
+        for (const VectorRunRecord& run : results[best].runs)
+          if (run.complete && !run.evaluations.empty() &&
+              run.evaluations.back().success_rate == 1.0)
+            run_best = std::min(run_best, run.evaluations.back().mean_length);
+        const bool any = run_best < 1e300;
+        const double ratio = run_best / ref.steps.mean;
+        res.checks.push_back(
+            claim_check("best-run-within-10pct",
+                        "the best single run (" + mcar_alpha_name(kMcarAlphas[best]) +
+                            ") against the exact-grid reference",
+                        format_fixed(ref.steps.mean, 1) + " steps (within 10%)",
+                        any ? format_fixed(run_best, 1) + " steps (" +
+                                  format_fixed(100 * (ratio - 1.0), 1) + "%)"
+                            : std::string("no run reached the goal in every flight"),
+                        any && ratio <= 1.0 + kMcarWithin, "issue 14: the exact-grid reference",
+                        "the lowest mean over " + std::to_string(kMcarEvalEpisodes) +
+                            " greedy flights of any run whose flights all reached the goal"));
       }
       res.checks.push_back(claim_check(
           "reference-reaches-goal", "exact-grid policy: every flight reaches the goal", "100%",
