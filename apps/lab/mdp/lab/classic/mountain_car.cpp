@@ -24,11 +24,23 @@ constexpr int kMcarReferenceFlights = 1000;
 constexpr double kMcarWithin = 0.10;  // the issue's goal: within 10% of the reference
 
 // The library's alpha is per tiling (it scales by 1/tilings), so the book's α = a/8 is a.
-const std::vector<double> kMcarAlphas{0.1, 0.2, 0.5};
+// One learner configuration: Figure 10.2's three one-step step sizes, then Figure 10.3's
+// 8-step Sarsa with α = 0.3/8 (the book's best n = 8 setting; compared with one-step 0.5/8).
+struct McarConfig {
+  const char* algo;
+  double alpha;
+  int n;
+};
+const std::vector<McarConfig> kMcarConfigs{{"sarsa-linear", 0.1, 1},
+                                           {"sarsa-linear", 0.2, 1},
+                                           {"sarsa-linear", 0.5, 1},
+                                           {"sarsa-n-linear", 0.3, 8}};
+constexpr std::size_t kMcarFig102 = 3;  // the first three are Figure 10.2's
 const std::vector<int> kMcarTableEpisodes{1, 2, 5, 10, 20, 50, 100, 200, 500};
 
-std::string mcar_alpha_name(double a) {
-  return "α = " + format_number(a) + "/8";
+std::string mcar_alpha_name(std::size_t k) {
+  const McarConfig& c = kMcarConfigs[k];
+  return (c.n == 1 ? "" : std::to_string(c.n) + "-step, ") + "α = " + format_number(c.alpha) + "/8";
 }
 
 // Readings of Figure 10.2 (log ordinate from 100 to 1000): the precision is that of reading a
@@ -42,13 +54,14 @@ ExperimentInfo mountain_car_info() {
   ExperimentInfo i;
   i.name = "mountain-car";
   i.title = "Mountain car: semi-gradient Sarsa with tile coding, against the exact-grid optimum";
-  i.source = "Example 10.1, Figures 10.1–10.2";
+  i.source = "Example 10.1, Figures 10.1–10.3";
   i.description =
       "The underpowered car of Example 10.1 (−1 a step, γ = 1, start x ~ U[−0.6, −0.4), v = 0). "
       "Episodic semi-gradient Sarsa with 8 tilings of 8×8 tiles, ε = 0 (w = 0 is optimistic), "
       "500 episodes, α ∈ {0.1/8, 0.2/8, 0.5/8}: steps per episode averaged over runs (Figure "
-      "10.2). Every run's final greedy policy is then flown from the start distribution and "
-      "compared with the greedy policy of a 200×200 grid model of the true dynamics, solved "
+      "10.2), and 8-step Sarsa with α = 0.3/8 (Figure 10.3). Every run's final greedy policy is "
+      "then flown from the start distribution and compared with the greedy policy of a 200×200 "
+      "grid model of the true dynamics, solved "
       "exactly (the reference of issue 14).";
   i.default_runs = kMcarDefaultRuns;
   i.typical_time = "about 8 s (3 s of it the grid reference)";
@@ -57,7 +70,9 @@ ExperimentInfo mountain_car_info() {
                  {"the first episode", "more than 428 steps", PublishedKind::exact,
                   "Figure 10.1 (episode 1 is still running at step 428)"},
                  {"learning speed", "larger α learns faster over the range shown",
-                  PublishedKind::reading, "Figure 10.2 (order of the curves)"}};
+                  PublishedKind::reading, "Figure 10.2 (order of the curves)"},
+                 {"8-step Sarsa (α = 0.3/8) against one-step (α = 0.5/8)",
+                  "learns faster and ends better", PublishedKind::text, "Figure 10.3 and §10.2"}};
   i.run = [](const RunOptions& o) { return mountain_car(o); };
   return i;
 }
@@ -66,30 +81,29 @@ Result mountain_car(const RunOptions& options) {
   const int runs = resolve_runs(options, kMcarDefaultRuns, "mountain-car");
   const Stopwatch clock;
   Result res =
-      start_result(mountain_car_info(), "Sutton & Barto (2nd ed.), Example 10.1, Figures 10.1–10.2",
+      start_result(mountain_car_info(), "Sutton & Barto (2nd ed.), Example 10.1, Figures 10.1–10.3",
                    runs, options.seed);
   res.settings = {
       {"task",
        "mountain car (Example 10.1), −1 a step, γ = 1, start x ~ U[−0.6, −0.4), v = 0; "
        "episodes cut at " +
            std::to_string(kMcarEpisodeLimit) + " steps (the book: none)"},
-      {"method", "episodic semi-gradient Sarsa (§10.1)"},
+      {"method", "episodic semi-gradient Sarsa (§10.1) and n-step Sarsa (§10.2)"},
       {"features", "tile coding, 8 tilings of 8×8 tiles (hashed, 4096 per action)"},
       {"exploration", "ε = 0; w = 0 is optimistic for −1 rewards"},
-      {"step sizes", "α ∈ {0.1/8, 0.2/8, 0.5/8}"},
+      {"step sizes",
+       "one-step α ∈ {0.1/8, 0.2/8, 0.5/8} (Figure 10.2); 8-step α = 0.3/8 (Figure 10.3)"},
       {"episodes per run", std::to_string(kMcarEpisodes)},
       {"runs", std::to_string(runs) + " (the book: " + std::to_string(kMcarBookRuns) + ")"},
       {"reference", std::to_string(kMcarGridCells) + "×" + std::to_string(kMcarGridCells) +
                         " grid, " + std::to_string(kMcarGridSamples) +
                         " uniform samples per (cell, throttle), γ = 1, policy iteration"}};
 
-  const VectorAlgorithmInfo* algo = find_vector_algorithm("sarsa-linear");
-  if (!algo) throw InvalidArgument("mountain-car: sarsa-linear is not in the catalogue");
   problems::MountainCarTask task(1.0, kMcarEpisodeLimit);
 
-  const double stages = static_cast<double>(kMcarAlphas.size()) + 1.0;
+  const double stages = static_cast<double>(kMcarConfigs.size()) + 1.0;
   std::vector<VectorRunResult> results;
-  for (std::size_t k = 0; k < kMcarAlphas.size() && !res.partial; ++k) {
+  for (std::size_t k = 0; k < kMcarConfigs.size() && !res.partial; ++k) {
     VectorRunOptions o;
     o.runs = runs;
     o.seed = options.seed;
@@ -105,9 +119,14 @@ Result mountain_car(const RunOptions& options) {
              static_cast<double>(done) / static_cast<double>(std::max<std::int64_t>(total, 1))) /
             stages);
       };
-    ParameterValues v{{"alpha", format_number(kMcarAlphas[k], 6)},
+    const McarConfig& cfg = kMcarConfigs[k];
+    const VectorAlgorithmInfo* algo = find_vector_algorithm(cfg.algo);
+    if (!algo)
+      throw InvalidArgument(std::string("mountain-car: ") + cfg.algo + " is not in the catalogue");
+    ParameterValues v{{"alpha", format_number(cfg.alpha, 6)},
                       {"epsilon", "0"},
                       {"features", "tiles:tilings=8,tiles=8"}};
+    if (cfg.n > 1) v["n"] = std::to_string(cfg.n);
     VectorRunResult r = run_vector_experiment(task, *algo, v, o);
     res.threads = r.threads;
     if (r.partial) res.partial = true;
@@ -129,6 +148,9 @@ Result mountain_car(const RunOptions& options) {
   plot.x_label = "episode";
   plot.y_label = "steps per episode";
   plot.log_y = true;
+  Plot plot103 = plot;
+  plot103.id = "one-step-vs-8-step";
+  plot103.title = "Figure 10.3: one-step (α = 0.5/8) and 8-step (α = 0.3/8) Sarsa";
   Table table;
   table.id = "steps";
   table.title = "Steps per episode, mean over runs (± standard error)";
@@ -137,13 +159,14 @@ Result mountain_car(const RunOptions& options) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::int64_t common = results[k].common_episodes();
     Curve c;
-    c.name = mcar_alpha_name(kMcarAlphas[k]);
+    c.name = mcar_alpha_name(k);
     for (int e = 1; e <= common; ++e) {
       c.x.push_back(e);
       c.y.push_back(episode_summary(k, e).mean);
     }
-    plot.curves.push_back(std::move(c));
-    std::vector<Cell> row{text_cell(mcar_alpha_name(kMcarAlphas[k]))};
+    if (k < kMcarFig102) plot.curves.push_back(c);
+    if (k + 1 >= kMcarFig102) plot103.curves.push_back(std::move(c));
+    std::vector<Cell> row{text_cell(mcar_alpha_name(k))};
     for (int e : kMcarTableEpisodes) {
       if (e > common) {
         row.push_back(text_cell("—"));
@@ -156,9 +179,10 @@ Result mountain_car(const RunOptions& options) {
     table.rows.push_back(std::move(row));
   }
   res.plots.push_back(std::move(plot));
+  if (results.size() == kMcarConfigs.size()) res.plots.push_back(std::move(plot103));
   res.tables.push_back(std::move(table));
 
-  const bool all_done = results.size() == kMcarAlphas.size() && !res.partial;
+  const bool all_done = results.size() == kMcarConfigs.size() && !res.partial;
   if (all_done) {
     res.checks.push_back(reading_check("alpha-0.5-episode-500", "α = 0.5/8: steps in episode 500",
                                        kMcarEnd05, episode_summary(2, kMcarEpisodes),
@@ -192,6 +216,16 @@ Result mountain_car(const RunOptions& options) {
         format_fixed(fast.mean, 1) + " against " + format_fixed(slow.mean, 1) +
             " steps per episode",
         (slow.mean - fast.mean) / std::max(se, 1e-300), "Figure 10.2 (order of the curves)",
+        "the difference of the two means"));
+    const Summary eight = per_run_mean(3);
+    const double se8 = std::sqrt(fast.standard_error() * fast.standard_error() +
+                                 eight.standard_error() * eight.standard_error());
+    res.checks.push_back(significance_claim(
+        "n8-faster", "8-step (α = 0.3/8) needs fewer steps than one-step (α = 0.5/8)",
+        "n = 8 learns faster and ends better",
+        format_fixed(eight.mean, 1) + " against " + format_fixed(fast.mean, 1) +
+            " steps per episode over 500 episodes",
+        (fast.mean - eight.mean) / std::max(se8, 1e-300), "Figure 10.3 and its text (§10.2)",
         "the difference of the two means"));
   }
 
@@ -253,7 +287,7 @@ Result mountain_car(const RunOptions& options) {
           }
         finals.push_back(summarize(xs));
         success.push_back(n ? ok / n : 0.0);
-        rt.rows.push_back({text_cell("Sarsa " + mcar_alpha_name(kMcarAlphas[k]) + ", greedy"),
+        rt.rows.push_back({text_cell("Sarsa " + mcar_alpha_name(k) + ", greedy"),
                            number_cell(finals.back().mean, 4), number_cell(finals.back().ci95, 3),
                            number_cell(success.back(), 4),
                            number_cell(n * kMcarEvalEpisodes, 6, 0)});
@@ -264,7 +298,7 @@ Result mountain_car(const RunOptions& options) {
         const double ratio = finals[best].mean / ref.steps.mean;
         res.checks.push_back(claim_check(
             "best-within-10pct",
-            "best learner (" + mcar_alpha_name(kMcarAlphas[best]) +
+            "best learner (" + mcar_alpha_name(best) +
                 ") greedy mean steps against the exact-grid reference",
             format_fixed(ref.steps.mean, 1) + " steps (within 10%)",
             format_fixed(finals[best].mean, 1) + " steps (" + format_fixed(100 * (ratio - 1.0), 1) +
@@ -283,17 +317,16 @@ Result mountain_car(const RunOptions& options) {
             run_best = std::min(run_best, run.evaluations.back().mean_length);
         const bool any = run_best < 1e300;
         const double ratio = run_best / ref.steps.mean;
-        res.checks.push_back(
-            claim_check("best-run-within-10pct",
-                        "the best single run (" + mcar_alpha_name(kMcarAlphas[best]) +
-                            ") against the exact-grid reference",
-                        format_fixed(ref.steps.mean, 1) + " steps (within 10%)",
-                        any ? format_fixed(run_best, 1) + " steps (" +
-                                  format_fixed(100 * (ratio - 1.0), 1) + "%)"
-                            : std::string("no run reached the goal in every flight"),
-                        any && ratio <= 1.0 + kMcarWithin, "issue 14: the exact-grid reference",
-                        "the lowest mean over " + std::to_string(kMcarEvalEpisodes) +
-                            " greedy flights of any run whose flights all reached the goal"));
+        res.checks.push_back(claim_check(
+            "best-run-within-10pct",
+            "the best single run (" + mcar_alpha_name(best) + ") against the exact-grid reference",
+            format_fixed(ref.steps.mean, 1) + " steps (within 10%)",
+            any ? format_fixed(run_best, 1) + " steps (" + format_fixed(100 * (ratio - 1.0), 1) +
+                      "%)"
+                : std::string("no run reached the goal in every flight"),
+            any && ratio <= 1.0 + kMcarWithin, "issue 14: the exact-grid reference",
+            "the lowest mean over " + std::to_string(kMcarEvalEpisodes) +
+                " greedy flights of any run whose flights all reached the goal"));
       }
       res.checks.push_back(claim_check(
           "reference-reaches-goal", "exact-grid policy: every flight reaches the goal", "100%",
