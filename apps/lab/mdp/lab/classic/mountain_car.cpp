@@ -14,7 +14,7 @@ namespace mdp::classic {
 namespace {
 
 constexpr int kMcarBookRuns = 100;     // Figure 10.2 averages 100 runs
-constexpr int kMcarDefaultRuns = 100;  // the book's count: about 8 s on 2 cores
+constexpr int kMcarDefaultRuns = 100;  // the book's count: 15-25 s on the shared 2 cores
 constexpr int kMcarEpisodes = 500;
 constexpr std::int64_t kMcarEpisodeLimit = 10'000;  // the book has none; a safety cap
 constexpr int kMcarEvalEpisodes = 100;              // greedy flights per run at the end
@@ -64,7 +64,7 @@ ExperimentInfo mountain_car_info() {
       "grid model of the true dynamics, solved "
       "exactly (the reference of issue 14).";
   i.default_runs = kMcarDefaultRuns;
-  i.typical_time = "about 8 s (3 s of it the grid reference)";
+  i.typical_time = "about 15 s (3 s of it the grid reference)";
   i.published = {as_published(kMcarEnd05),
                  as_published(kMcarEnd01),
                  {"the first episode", "more than 428 steps", PublishedKind::exact,
