@@ -91,9 +91,9 @@ TEST_CASE("every problem solves with vi gs pi mpi and lp and they agree", "[prob
     REQUIRE(std::find(methods.begin(), methods.end(), parse_solve_method(m)) != methods.end());
   for (const auto& spec : specs()) solve_with_every_method(spec, false);
   // The LP where the defaults are too slow: the same problems, smaller.
-  for (const char* spec : {"car-rental:max_cars=8,max_move=3",
-                           "car-rental:variant=ex4.7,max_cars=8", "random:states=200",
-                           "tank-duel:hp=1"})
+  for (const char* spec :
+       {"car-rental:max_cars=8,max_move=3", "car-rental:variant=ex4.7,max_cars=8",
+        "random:states=200", "tank-duel:hp=1"})
     solve_with_every_method(spec, true);
 }
 

@@ -128,8 +128,7 @@ LearnerConfig learner_config(const AlgorithmInfo& info, const ParameterValues& s
     c.exploration = softmax
                         ? Exploration::softmax(Schedule::parse(p.text("temperature")), clock)
                         : Exploration::epsilon_greedy(Schedule::parse(p.text("epsilon")), clock);
-  }
-  else if (declared("epsilon"))  // ε-greedy only (td0-afterstate)
+  } else if (declared("epsilon"))  // ε-greedy only (td0-afterstate)
     c.exploration = Exploration::epsilon_greedy(Schedule::parse(p.text("epsilon")), clock);
   if (declared("lambda")) c.lambda = p.real("lambda");
   if (declared("n")) c.n = static_cast<int>(p.integer("n"));
