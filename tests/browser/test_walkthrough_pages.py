@@ -57,6 +57,8 @@ CASES = [
     ("sarsa-vs-q", "sarsa-vs-q", ["--runs", "2"], ["sarsa", "q_learning"]),
     ("learned-model", "learned-model", ["--angle-cells", "5", "--velocity-cells", "3",
                                         "--samples", "8", "--flights", "2"], ["pairs"]),
+    # A walkthrough that fills no per-step view (issue 14's): the generic page of step texts.
+    ("tile-coding", "tile-coding", [], ["features", "update"]),
 ]
 
 # Reads the current step of the viewer (or a static step) from the DOM in one call.
@@ -202,6 +204,12 @@ class Reference:
                 best = max(a["q"] for a in b["actions"]) if b["actions"] else 0.0
                 tc.assertEqual(num(v[b["state"]]["V"]), best, (k, b["state"]))
             tc.assertEqual(snap["line"], 5 if st["stops"] else 3)
+        elif w == "tile-coding":
+            # The generic page shows each step's text: the tile of tiling t and its feature.
+            if key == "features":
+                tc.assertIn("tiling %d: tile (%s) -> feature %d" % (
+                    st["tiling"], ", ".join(str(c) for c in st["coordinates"]), st["index"]),
+                    snap["comp"], "step %d" % (k + 1))
         elif w == "policy-iteration":
             for s, x in st["value"].items():
                 tc.assertEqual(num(v[s]["v_π"]), x, (k, s))

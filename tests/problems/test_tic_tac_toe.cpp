@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mdp/model/error.hpp"
 #include "mdp/model/policy.hpp"
 #include "mdp/problems/registry.hpp"
 #include "mdp/problems/tic_tac_toe.hpp"
