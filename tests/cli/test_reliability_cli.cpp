@@ -14,12 +14,14 @@ using mdptest::RunOptions;
 namespace {
 
 /// The JSON without the fields that report wall time or the thread count, which are the only
-/// fields allowed to differ between runs.
+/// fields allowed to differ between runs (`sweep_threads` says how value iteration's sweeps
+/// were scheduled on the team: serial or parallel, chosen from their timings).
 nlohmann::json without_timing(nlohmann::json j) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end();) {
       const std::string& k = it.key();
-      if (k.find("seconds") != std::string::npos || k == "threads" || k == "elapsed")
+      if (k.find("seconds") != std::string::npos || k == "threads" || k == "elapsed" ||
+          k == "sweep_threads")
         it = j.erase(it);
       else
         *it++ = without_timing(*it);

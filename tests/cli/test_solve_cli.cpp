@@ -84,3 +84,39 @@ TEST_CASE("every command has --help", "[cli]") {
   CHECK(top.exit_code == 0);
   CHECK(top.out.find("solve") != std::string::npos);
 }
+
+TEST_CASE("mdplab solve --method vi reports how its sweeps used the threads", "[cli][solve]") {
+  // Above the parallel floor (2^17 rows + nonzeros: 20000 states x 4 actions x 8 successors is
+  // 7.2e5) on two threads the choice is measured; each sweep is either serial or parallel, so
+  // the two counts add up to the sweeps value iteration ran (one per iteration; any
+  // policy-iteration steps that certify the result are counted apart).
+  mdptest::RunOptions two;
+  two.env = {"OMP_NUM_THREADS=2"};
+  auto r = run_mdplab(
+      {"solve", "--problem", "random:states=20000,seed=3", "--method", "vi", "--format", "json"},
+      two);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.contains("sweep_threads"));
+  const auto& t = j["sweep_threads"];
+  CHECK(t["requested"] == "automatic");
+  CHECK(t["threads"] == 2);
+  CHECK(t["measured"] == true);
+  CHECK(t["serial_sweeps"].get<std::int64_t>() + t["parallel_sweeps"].get<std::int64_t>() ==
+        j["iterations"].get<std::int64_t>() - j["polish_steps"].get<std::int64_t>());
+  CHECK(t["summary"].get<std::string>().find("measured") != std::string::npos);
+  auto text =
+      run_mdplab({"solve", "--problem", "random:states=20000,seed=3", "--method", "vi"}, two);
+  REQUIRE(text.exit_code == 0);
+  CHECK(text.out.find("        sweeps: ") != std::string::npos);
+
+  // A two-state model is below the floor: always serial, said in JSON and left out of the text.
+  auto small =
+      run_mdplab({"solve", "--problem", "recycling-robot", "--method", "vi", "--format", "json"});
+  REQUIRE(small.exit_code == 0);
+  const auto s = nlohmann::json::parse(small.out)["sweep_threads"];
+  CHECK(s["measured"] == false);
+  CHECK(s["parallel_sweeps"] == 0);
+  auto small_text = run_mdplab({"solve", "--problem", "recycling-robot", "--method", "vi"});
+  CHECK(small_text.out.find("sweeps: ") == std::string::npos);
+}

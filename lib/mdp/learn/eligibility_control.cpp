@@ -37,7 +37,7 @@ const AlgorithmInfo& WatkinsQLambda::algorithm() {
 namespace {
 
 // Q ← Q + αδz over the active trace, each entry with its own (cached) step size.
-void apply_trace(std::vector<double>& q, const EligibilityTrace& z, const StepSize& alpha,
+void apply_trace(HugePageVector<double>& q, const EligibilityTrace& z, const StepSize& alpha,
                  const std::vector<double>& entry_alpha, double delta) {
   if (!alpha.needs_counts()) {
     const double ad = alpha.parameter() * delta;

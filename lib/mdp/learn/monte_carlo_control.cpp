@@ -48,7 +48,9 @@ const AlgorithmInfo& OffPolicyMonteCarloControl::algorithm() {
 
 MonteCarloControlBase::MonteCarloControlBase(const Environment& env, const LearnerConfig& config,
                                              const AlgorithmInfo& info)
-    : ControlLearner(env, config, info), stamp_(q_.size(), -1) {}
+    : ControlLearner(env, config, info), stamp_(q_.size(), -1) {
+  count_updates();  // the sample averages count every update, whatever LearnerConfig::alpha says
+}
 
 void MonteCarloControlBase::begin(StateIndex) {
   states_.clear();

@@ -47,8 +47,12 @@ ControlLearner::ControlLearner(const Environment& env, LearnerConfig config,
                                const AlgorithmInfo& info)
     : Learner(env, std::move(config), info) {
   q_.assign(static_cast<std::size_t>(layout_.num_slots()), config_.initial_value.value);
-  updates_.assign(q_.size(), 0);
-  alpha_.assign(q_.size(), 0.0);
+  // The counts are only read with a count-based step size; with a constant α (the common case)
+  // they would be 16 B per slot of zeros that set-up writes and nothing reads.
+  if (config_.alpha.needs_counts()) {
+    updates_.assign(q_.size(), 0);
+    alpha_.assign(q_.size(), 0.0);
+  }
 }
 
 std::vector<double> ControlLearner::state_values() const {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mdp/learn/learner.hpp"
+#include "mdp/util/huge_pages.hpp"
 
 namespace mdp {
 
@@ -59,7 +60,7 @@ class PredictionLearner : public Learner {
 class ControlLearner : public Learner {
  public:
   std::vector<double> state_values() const override;
-  std::vector<double> action_values() const override { return q_; }
+  std::vector<double> action_values() const override { return {q_.begin(), q_.end()}; }
   /// Prefetches Q(s, ·) (see `Learner::prefetch`).
   void prefetch(StateIndex s) const noexcept override {
     if (s >= 0 && s < layout_.num_states()) prefetch_line(q_.data() + layout_.begin(s));
@@ -108,9 +109,16 @@ class ControlLearner : public Learner {
               q_[static_cast<std::size_t>(slot(s, a))], planning});
   }
 
-  std::vector<double> q_;              ///< Q per slot
-  std::vector<std::int64_t> updates_;  ///< updates of each Q(s,a), for count-based step sizes
-  std::vector<double> alpha_;          ///< α(updates_(k)), cached (count-based step sizes)
+  /// Q per slot, on huge pages when large: a step reads one row at random (see
+  /// `HugePageAllocator`).
+  HugePageVector<double> q_;
+  /// Updates of each Q(s,a), for count-based step sizes. Empty when the step size is constant
+  /// (no learner reads it then; `count_updates()` allocates it for one that always counts).
+  std::vector<std::int64_t> updates_;
+  /// α(updates_(k)), cached (count-based step sizes; empty when α is constant).
+  std::vector<double> alpha_;
+  /// Allocates `updates_` (zeros) for a learner that counts whatever its step size.
+  void count_updates() { updates_.assign(q_.size(), 0); }
 };
 
 /// A sparse eligibility trace over table entries: only non-zero entries are stored in the

@@ -151,7 +151,7 @@ void ExpectedSarsa::learn(const Transition& r, Rng&) {
 // Double Q-learning
 
 DoubleQLearning::DoubleQLearning(const Environment& env, const LearnerConfig& config)
-    : ControlLearner(env, config, algorithm()), q2_(q_), updates2_(q_.size(), 0) {
+    : ControlLearner(env, config, algorithm()), q2_(q_), updates2_(updates_) {
   int widest = 1;
   for (StateIndex s = 0; s < layout_.num_states(); ++s) widest = std::max(widest, layout_.size(s));
   sum_.resize(static_cast<std::size_t>(widest));
@@ -179,8 +179,8 @@ int DoubleQLearning::choose(Rng& rng) {
 
 void DoubleQLearning::learn(const Transition& r, Rng& rng) {
   const bool first = rng.uniform() < 0.5;
-  std::vector<double>& upd = first ? q_ : q2_;
-  const std::vector<double>& other = first ? q2_ : q_;
+  HugePageVector<double>& upd = first ? q_ : q2_;
+  const HugePageVector<double>& other = first ? q2_ : q_;
   double target = r.reward;
   if (!r.terminated) {
     const std::int64_t nb = layout_.begin(r.next);

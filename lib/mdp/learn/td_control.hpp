@@ -73,7 +73,7 @@ class DoubleQLearning final : public ControlLearner {
   void learn(const Transition& t, Rng& rng) override;
 
  private:
-  std::vector<double> q2_;
+  HugePageVector<double> q2_;
   std::vector<std::int64_t> updates2_;
   std::vector<double> sum_;  // scratch: Q1(s,·) + Q2(s,·)
 };

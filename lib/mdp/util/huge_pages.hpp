@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 #if defined(__linux__)
@@ -36,5 +38,53 @@ inline std::vector<double> huge_page_vector(std::size_t n, double value) {
   v.assign(n, value);
   return v;
 }
+
+/// A `std::allocator` replacement that puts large arrays (2 MB and more) on transparent huge
+/// pages: the storage is aligned to 2 MB, rounded up to whole huge pages and advised to THP
+/// before anything is written to it. Smaller arrays come from `operator new` as usual.
+///
+/// Why: the learners' tables are read at random, one line per step, and with 4 KB pages a few
+/// MB of them (eight interleaved runs' Q tables on random 10^5: 25.6 MB) need more TLB entries
+/// than the core has, so each miss also pays a page walk. `huge_page_vector` only advises the
+/// 2 MB-aligned interior of an ordinary allocation, which for a 3.2 MB table is at most one
+/// huge page; this allocator makes the whole table huge. Only a hint, as there: the contents and
+/// every result are the same with THP off.
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  /// Arrays of at least this many bytes are placed on huge pages.
+  static constexpr std::size_t kHuge = std::size_t{2} << 20;
+
+  HugePageAllocator() noexcept = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+
+  T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHuge) return static_cast<T*>(::operator new(bytes));
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure only costs speed
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kHuge)
+      ::operator delete(p);
+    else
+      std::free(p);
+  }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+/// A vector whose storage is on huge pages when it is large (see `HugePageAllocator`).
+template <class T>
+using HugePageVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace mdp

@@ -102,6 +102,20 @@ nlohmann::json solution_json(const LoadedModel& lm, const mdp::Solution& sol, bo
   j["error_bound"] = finite_or_null(sol.error_bound);
   j["partial"] = sol.partial;
   if (sol.evaluation_method) j["evaluation_method"] = mdp::to_string(*sol.evaluation_method);
+  if (sol.sweep_threads) {
+    const mdp::SweepThreadsReport& t = *sol.sweep_threads;
+    j["sweep_threads"] = {{"requested", mdp::to_string(t.requested)},
+                          {"threads", t.threads},
+                          {"measured", t.measured},
+                          {"parallel", t.parallel},
+                          {"parallel_sweeps", t.parallel_sweeps},
+                          {"serial_sweeps", t.serial_sweeps},
+                          {"measurements", t.measurements},
+                          {"switches", t.switches},
+                          {"best_serial_seconds", t.best_serial_seconds},
+                          {"best_parallel_seconds", t.best_parallel_seconds},
+                          {"summary", mdp::describe(t)}};
+  }
   if (!sol.q.empty()) {
     nlohmann::json q = nlohmann::json::array();
     for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
@@ -166,6 +180,13 @@ std::string solution_text(const LoadedModel& lm, const mdp::Solution& sol, bool 
   else
     how += "no bound is certified yet";
   out << how << (sol.partial ? " (PARTIAL: stopped before the bound reached epsilon)" : "") << '\n';
+  // The serial-or-parallel choice, where one was made (small models are always serial; JSON has
+  // the report either way).
+  if (sol.sweep_threads &&
+      (sol.sweep_threads->measured || sol.sweep_threads->requested != mdp::SweepThreads::automatic))
+    out << fmt::format("        sweeps: {} ({} serial, {} parallel)\n",
+                       mdp::describe(*sol.sweep_threads), sol.sweep_threads->serial_sweeps,
+                       sol.sweep_threads->parallel_sweeps);
   if (sol.total_reward) {
     const auto& t = *sol.total_reward;
     out << fmt::format(
