@@ -220,6 +220,46 @@ TEST_CASE("the sweep-thread rule follows the times it is given",
     CHECK_FALSE(a.parallel());
     CHECK(a.report().parallel_sweeps == before + 1);
   }
+  SECTION("started parallel on idle cores, serial is timed after 0.02 s or a stall") {
+    // Powers of two again: 41 parallel sweeps of 1/2048 s are the first to reach 0.02 s.
+    const double p = 1.0 / 2048, s = 1.0 / 1024;
+    AdaptiveSweeps a(work, SweepThreads::automatic, 2, true);
+    int n = 0;
+    while (a.parallel() && n < 100) a.record(p), ++n;
+    CHECK(n == 41);
+    // The probe: one serial sweep, clearly (2×) slower than the parallel mean: parallel stays.
+    a.record(s);
+    CHECK(a.parallel());
+    CHECK(a.report().measurements == 1);
+    CHECK(a.report().serial_sweeps == 1);
+    CHECK(a.report().started_parallel);
+    CHECK(describe(a.report()) ==
+          "parallel (2 threads), measured (started parallel: the cores were idle)");
+    // A wrong hint: the third parallel sweep waits 8 ms for a descheduled thread (over twice
+    // the best, and over 1 ms), so serial is timed at once, twice, and kept.
+    const double q = 1.0 / 512;
+    AdaptiveSweeps b(work, SweepThreads::automatic, 2, true);
+    b.record(q);
+    b.record(q);
+    CHECK(b.parallel());
+    b.record(4 * q);
+    CHECK_FALSE(b.parallel());
+    b.record(q);
+    CHECK_FALSE(b.parallel());
+    b.record(q);
+    CHECK_FALSE(b.parallel());
+    CHECK(b.report().serial_sweeps == 2);
+    CHECK(b.report().parallel_sweeps == 3);
+    // On idle cores the floor is kIdleParallelWork; below it the hint is ignored.
+    AdaptiveSweeps mid(kParallelWork - 1, SweepThreads::automatic, 2, true);
+    CHECK(mid.parallel());
+    AdaptiveSweeps small(kIdleParallelWork - 1, SweepThreads::automatic, 2, true);
+    CHECK_FALSE(small.parallel());
+    CHECK_FALSE(small.report().started_parallel);
+  }
+  SECTION("a team larger than the machine never finds idle cores") {
+    CHECK_FALSE(cores_idle_for(1 << 20));
+  }
   SECTION("close times go to serial") {
     AdaptiveSweeps a(work, SweepThreads::automatic, 2);
     for (int i = 0; i < 6; ++i) a.record(a.parallel() ? 0.031 : 1.0 / 32);

@@ -10,7 +10,9 @@ namespace {
 
 constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
 
-bool huge_aligned(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % kHuge == 0; }
+bool huge_aligned(const void* p) {
+  return reinterpret_cast<std::uintptr_t>(p) % kHuge == 0;
+}
 
 }  // namespace
 

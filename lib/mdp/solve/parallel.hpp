@@ -19,6 +19,11 @@ namespace mdp {
 /// region under load cost a scheduler time slice on average, 100–1000 times the sweep, while
 /// on a quiet machine it could save at most half of a 50 µs sweep.
 inline constexpr std::int64_t kParallelWork = std::int64_t{1} << 17;
+/// The floor when the cores are idle (`cores_idle_for`, sweep_threads.hpp): there a 2-thread
+/// region costs microseconds, and on the quiet 2-core machine two threads beat one from about
+/// 10² states (3.6·10³ rows + nonzeros; docs/performance.md). Below 2¹⁴ a whole solve is tens of
+/// microseconds, less than reading the machine's load.
+inline constexpr std::int64_t kIdleParallelWork = std::int64_t{1} << 14;
 /// Length below which an elementwise vector loop runs on one thread.
 inline constexpr std::int64_t kParallelVector = std::int64_t{1} << 18;
 

@@ -2,9 +2,16 @@
 
 #include <omp.h>
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
+#include <string>
 
 #include "mdp/solve/parallel.hpp"
 
@@ -23,6 +30,14 @@ constexpr double kClearFactor = 2.0;
 // sweep is tried only once the serial sweeps have taken 20 times a 4 ms slice, so that a probe
 // lost to a stall costs at most about 5 % of the solve.
 constexpr double kFirstProbeSeconds = 0.08;
+// Started parallel (the cores were idle), serial is first timed once the parallel sweeps have
+// taken this long (a solve shorter than that stays parallel: on idle cores it is the faster
+// mode from 10^2 states up, and timing serial would cost it more than it could find) ...
+constexpr double kFirstSerialProbeSeconds = 0.02;
+// ... or as soon as a parallel sweep of at least a millisecond takes twice the best one so far:
+// the sign of a second thread that was descheduled (the cores were not idle after all).
+constexpr double kStallSeconds = 0.001;
+
 // Switching needs the other mode faster by this margin (hysteresis against noise; within it
 // either choice is as good).
 constexpr double kSwitchMargin = 0.95;
@@ -46,7 +61,7 @@ std::string describe(const SweepThreadsReport& r) {
   if (r.requested != SweepThreads::automatic)
     s += ", forced";
   else if (r.measured)
-    s += ", measured";
+    s += r.started_parallel ? ", measured (started parallel: the cores were idle)" : ", measured";
   else if (r.threads < 2)
     s += " (one thread available)";
   else
@@ -55,7 +70,67 @@ std::string describe(const SweepThreadsReport& r) {
   return s;
 }
 
-AdaptiveSweeps::AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads) {
+namespace {
+
+// Reads a small /proc file into `buf` (NUL-terminated); false if it cannot be read. Plain
+// system calls: this runs at the start of every solve above the idle floor.
+bool read_small(const char* path, char* buf, std::size_t size) {
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const ssize_t n = ::read(fd, buf, size - 1);
+  ::close(fd);
+  if (n <= 0) return false;
+  buf[n] = '\0';
+  return true;
+}
+
+// Runnable tasks of the whole machine now (the numerator of /proc/loadavg's fourth field, the
+// kernel's nr_running), or -1 when unknown.
+int machine_running_tasks() {
+  char buf[128];
+  if (!read_small("/proc/loadavg", buf, sizeof buf)) return -1;
+  double load[3];
+  int running = -1, total = 0;
+  if (std::sscanf(buf, "%lf %lf %lf %d/%d", &load[0], &load[1], &load[2], &running, &total) != 5)
+    return -1;
+  return running;
+}
+
+// Threads of this process that are running or runnable now (state R), the caller included, or
+// -1 when unknown.
+int own_running_threads() {
+  DIR* dir = ::opendir("/proc/self/task");
+  if (!dir) return -1;
+  int n = 0;
+  while (const dirent* e = ::readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    char path[300], buf[512];
+    std::snprintf(path, sizeof path, "/proc/self/task/%s/stat", e->d_name);
+    if (!read_small(path, buf, sizeof buf)) continue;
+    // "tid (comm) S ...": the state follows the last ')' (comm may hold spaces and parentheses).
+    const char* close = std::strrchr(buf, ')');
+    if (close && close[1] == ' ' && close[2] == 'R') ++n;
+  }
+  ::closedir(dir);
+  return std::max(n, 1);
+}
+
+}  // namespace
+
+bool cores_idle_for(int threads) {
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  const int running = machine_running_tasks(), own = own_running_threads();
+  if (cores <= 0 || running < 0 || own < 0) return false;
+  // What else is runnable: the machine's count less this process's (an OpenMP worker still
+  // spinning after the last parallel region is ours, not load). One reading: the kernel's
+  // count is stable over the ~100 µs a few readings take, and a wrong answer costs at most one
+  // scheduler time slice (the first serial probe, kFirstSerialProbeSeconds).
+  const int others = std::max(0, running - own);
+  return others + threads <= cores;
+}
+
+AdaptiveSweeps::AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads,
+                               bool start_parallel) {
   report_.requested = mode;
   report_.threads = threads > 0 ? threads : omp_get_max_threads();
   switch (mode) {
@@ -66,9 +141,15 @@ AdaptiveSweeps::AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads
       next_parallel_ = true;
       break;
     case SweepThreads::automatic:
-      adaptive_ = report_.threads >= 2 && work >= kParallelWork;
+      adaptive_ = report_.threads >= 2 &&
+                  (work >= kParallelWork || (start_parallel && work >= kIdleParallelWork));
       report_.measured = adaptive_;
       interval_ = std::numeric_limits<std::int64_t>::max();  // the first probe is timed
+      if (adaptive_ && start_parallel) {
+        // The team fits on idle cores: start parallel, and time serial after a few sweeps.
+        chosen_parallel_ = next_parallel_ = true;
+        report_.started_parallel = true;
+      }
       break;
   }
   report_.parallel = next_parallel_;
@@ -101,6 +182,7 @@ double AdaptiveSweeps::typical(int mode) const {
 
 void AdaptiveSweeps::record(double seconds) {
   const int mode = next_parallel_ ? 1 : 0;
+  const double best_parallel_before = report_.best_parallel_seconds;
   if (next_parallel_) {
     ++report_.parallel_sweeps;
     if (report_.best_parallel_seconds == 0.0 || seconds < report_.best_parallel_seconds)
@@ -128,14 +210,23 @@ void AdaptiveSweeps::record(double seconds) {
   ++since_;
   window_ += seconds;
   drift_ = !chosen_parallel_ && seconds < 0.5 * reference_ ? drift_ + 1 : 0;
-  const bool stalls =
-      chosen_parallel_ && since_ >= 8 && window_ / static_cast<double>(since_) > other_reference_;
+  // (Before the first measurement there is no serial time to compare with.)
+  const bool stalls = chosen_parallel_ && report_.measurements > 0 && since_ >= 8 &&
+                      window_ / static_cast<double>(since_) > other_reference_;
   if ((drift_ >= 4 && since_ >= 8) || stalls) {
     base_interval_ = 64;
     start_recheck();
-  } else if (since_ >= interval_ || (report_.measurements == 0 && window_ >= kFirstProbeSeconds)) {
+  } else if (since_ >= interval_ ||
+             (report_.measurements == 0 && first_probe_due(seconds, best_parallel_before))) {
     start_recheck();
   }
+}
+
+bool AdaptiveSweeps::first_probe_due(double seconds, double best_parallel_before) const {
+  if (!chosen_parallel_) return window_ >= kFirstProbeSeconds;
+  const bool stall = seconds >= kStallSeconds && best_parallel_before > 0.0 &&
+                     seconds > kClearFactor * best_parallel_before;
+  return window_ >= kFirstSerialProbeSeconds || stall;
 }
 
 void AdaptiveSweeps::decide() {

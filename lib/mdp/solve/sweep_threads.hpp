@@ -53,7 +53,16 @@ struct SweepThreadsReport {
   double best_serial_seconds = 0.0;
   /// The fastest parallel sweep timed, in seconds (0 if none was timed).
   double best_parallel_seconds = 0.0;
+  /// Whether the sweeps started parallel because the team fitted on idle cores
+  /// (`cores_idle_for`), rather than serial.
+  bool started_parallel = false;
 };
+
+/// Whether a team of `threads` threads would find idle cores now: the machine's runnable tasks
+/// other than this process's own threads, plus the team, fit on the online cores. Read from
+/// /proc (Linux); false where that cannot be read. An instantaneous sample, so only a hint for
+/// where `AdaptiveSweeps` starts: its timings decide what it keeps.
+bool cores_idle_for(int threads);
 
 /// One line for output: "parallel (2 threads), measured", "serial, measured", "serial (below the
 /// parallel floor)", "parallel (2 threads), forced", ...
@@ -63,6 +72,13 @@ std::string describe(const SweepThreadsReport& report);
 /// of the sweeps already done. Usage: `bool p = a.parallel(); <sweep with p>; a.record(t);`.
 ///
 /// The rule (automatic, work ≥ `kParallelWork`, a team of 2+ threads):
+/// - *Start*: serial, unless the solver found the cores idle (`cores_idle_for`, an instant
+///   reading of the machine's runnable tasks): then parallel, and once the parallel sweeps have
+///   taken 0.02 s — or at once when a parallel sweep of 1 ms or more takes twice the best one,
+///   the sign of a descheduled thread — one or two serial sweeps are timed against their mean,
+///   and the rule goes on as below. Without that start, a solve shorter than the first probe's
+///   delay stayed serial on a quiet machine too, 1.6–1.9× slower than parallel at 10³–10⁵
+///   states (docs/performance.md).
 /// - *First probe*: sweeps run serial until they have taken 0.08 s (20 scheduler slices of
 ///   4 ms: a parallel sweep under load can cost one, so a lost probe costs ≤ ~5 %); then up to
 ///   `kSamples` parallel sweeps run back to back (one when it is clearly, 2×, slower) and their
@@ -84,8 +100,11 @@ class AdaptiveSweeps {
   static constexpr int kSamples = 3;
 
   /// For sweeps of `work` memory operations (rows + nonzeros), as asked by `mode`, with a team
-  /// of `threads` threads (0: `omp_get_max_threads()`).
-  AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads = 0);
+  /// of `threads` threads (0: `omp_get_max_threads()`). `start_parallel` (automatic mode): start
+  /// with parallel sweeps and time serial later (see *Start* above), and measure from the lower
+  /// floor `kIdleParallelWork` — what a solver does when `cores_idle_for` its team.
+  AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads = 0,
+                 bool start_parallel = false);
 
   /// Whether the next sweep runs in parallel.
   bool parallel() const noexcept { return next_parallel_; }
@@ -97,6 +116,8 @@ class AdaptiveSweeps {
  private:
   void start_recheck();
   void decide();
+  // Whether the first measurement is due after a sweep of `seconds` (steady state, none yet).
+  bool first_probe_due(double seconds, double best_parallel_before) const;
   SweepThreadsReport report_;
   bool adaptive_ = false;
   bool next_parallel_ = false;

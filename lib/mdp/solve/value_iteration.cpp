@@ -1,5 +1,7 @@
 #include "mdp/solve/value_iteration.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -153,7 +155,12 @@ Solution value_iteration(const Mdp& m, const SolveOptions& options,
 
   // Serial or parallel sweeps, measured as the solve runs (sweep_threads.hpp). Each sweep and
   // its span are timed together: both loops follow the same choice.
-  AdaptiveSweeps schedule(m.num_nonzeros() + m.num_rows(), options.threads);
+  // They start parallel when the team finds idle cores (read once; then the floor is lower).
+  const std::int64_t work = m.num_nonzeros() + m.num_rows();
+  const int team = omp_get_max_threads();
+  const bool idle = options.threads == SweepThreads::automatic && team >= 2 &&
+                    work >= kIdleParallelWork && cores_idle_for(team);
+  AdaptiveSweeps schedule(work, options.threads, team, idle);
   for (std::int64_t n = 1;; ++n) {
     const bool parallel = schedule.parallel();
     const auto t0 = std::chrono::steady_clock::now();
