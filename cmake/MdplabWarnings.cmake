@@ -11,8 +11,15 @@ if(MDPLAB_SANITIZE)
   # The asan preset compiles with -g1 (CMAKE_CXX_FLAGS_DEBUG): line tables and function names,
   # all a sanitizer report's stack needs, without the variable descriptions of -g that make the
   # compile and the link slower.
-  target_compile_options(mdplab_options INTERFACE -O1 -fsanitize=address,undefined
-                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  #
+  # A target with the property MDPLAB_SANITIZE_O0 compiles at -O0 instead: the CLI and lab test
+  # harnesses, whose own code only starts processes or calls the lab and compares what comes
+  # back (the code under test keeps -O1). Their Catch2 and json templates are what the
+  # sanitized build spends most on; at -O0 they compile in about two thirds of the time.
+  target_compile_options(mdplab_options INTERFACE
+                         $<IF:$<BOOL:$<TARGET_PROPERTY:MDPLAB_SANITIZE_O0>>,-O0,-O1>
+                         -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
   target_compile_definitions(mdplab_options INTERFACE _GLIBCXX_ASSERTIONS)
   target_link_options(mdplab_options INTERFACE -fsanitize=address,undefined)
 endif()

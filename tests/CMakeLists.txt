@@ -56,6 +56,9 @@ target_compile_definitions(mdplab_lab_tests PRIVATE
 target_link_libraries(mdplab_lab_tests PRIVATE mdplab::lab mdplab_options Catch2::Catch2WithMain)
 target_precompile_headers(mdplab_lab_tests PRIVATE <catch2/catch.hpp> <string> <vector>)
 catch_discover_tests(mdplab_lab_tests TEST_PREFIX "lab: ")
+# Under the sanitizers the two harnesses compile at -O0 (cmake/MdplabWarnings.cmake): the code
+# they test is the mdplab binary and mdplab::lab, which keep -O1.
+set_target_properties(mdplab_cli_tests mdplab_lab_tests PROPERTIES MDPLAB_SANITIZE_O0 ON)
 add_subdirectory(layers)
 if(MDPLAB_HAVE_PETSC)
   add_subdirectory(distributed)
