@@ -116,7 +116,7 @@ class AdaptiveSweeps {
  private:
   void start_recheck();
   void decide();
-  // Whether the first measurement is due after a sweep of `seconds` (steady state, none yet).
+  /// Whether the first measurement is due after a sweep of `seconds` (steady state, none yet).
   bool first_probe_due(double seconds, double best_parallel_before) const;
   SweepThreadsReport report_;
   bool adaptive_ = false;

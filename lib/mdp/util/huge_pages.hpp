@@ -55,10 +55,16 @@ struct HugePageAllocator {
   /// Arrays of at least this many bytes are placed on huge pages.
   static constexpr std::size_t kHuge = std::size_t{2} << 20;
 
+  /// A stateless allocator.
   HugePageAllocator() noexcept = default;
+  /// Rebinding copy (every instance is interchangeable).
   template <class U>
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
 
+  /// Storage for `n` objects: 2 MB-aligned, rounded up to whole huge pages and advised to THP
+  /// when it is at least `kHuge` bytes; from `operator new` otherwise. Throws
+  /// `std::bad_array_new_length` when `n` objects cannot be addressed, `std::bad_alloc` when
+  /// memory runs out.
   T* allocate(std::size_t n) {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
@@ -71,12 +77,14 @@ struct HugePageAllocator {
 #endif
     return static_cast<T*>(p);
   }
+  /// Returns storage from `allocate(n)`.
   void deallocate(T* p, std::size_t n) noexcept {
     if (n * sizeof(T) < kHuge)
       ::operator delete(p);
     else
       std::free(p);
   }
+  /// Always equal: storage from one instance can be freed by any other.
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept {
     return true;
