@@ -51,7 +51,7 @@ inline std::vector<double> huge_page_vector(std::size_t n, double value) {
 /// every result are the same with THP off.
 template <class T>
 struct HugePageAllocator {
-  using value_type = T;
+  using value_type = T;  ///< the element type
   /// Arrays of at least this many bytes are placed on huge pages.
   static constexpr std::size_t kHuge = std::size_t{2} << 20;
 
