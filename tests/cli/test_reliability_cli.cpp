@@ -13,22 +13,31 @@ using mdptest::RunOptions;
 
 namespace {
 
-/// The JSON without the fields that report wall time or the thread count, which are the only
+/// Removes the fields that report wall time or the thread count, which are the only
 /// fields allowed to differ between runs (`sweep_threads` says how value iteration's sweeps
 /// were scheduled on the team: serial or parallel, chosen from their timings).
-nlohmann::json without_timing(nlohmann::json j) {
+void strip_timing(nlohmann::json& j) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end();) {
       const std::string& k = it.key();
       if (k.find("seconds") != std::string::npos || k == "threads" || k == "elapsed" ||
-          k == "sweep_threads")
+          k == "sweep_threads") {
         it = j.erase(it);
-      else
-        *it++ = without_timing(*it);
+      } else {
+        strip_timing(*it);
+        ++it;
+      }
     }
   } else if (j.is_array()) {
-    for (auto& e : j) e = without_timing(e);
+    for (auto& e : j) strip_timing(e);
   }
+}
+
+/// `out` parsed, without those fields (stripped in place: the learn outputs are megabytes, and
+/// the sanitized harness builds at -O0).
+nlohmann::json without_timing(const std::string& out) {
+  nlohmann::json j = nlohmann::json::parse(out);
+  strip_timing(j);
   return j;
 }
 
@@ -87,10 +96,8 @@ TEST_CASE("the same seed gives the same JSON on one and two threads and when rep
   const auto again = run_mdplab(with_threads(learn, "2"));
   REQUIRE(one.exit_code == 0);
   REQUIRE(two.exit_code == 0);
-  CHECK(without_timing(nlohmann::json::parse(one.out)).dump() ==
-        without_timing(nlohmann::json::parse(two.out)).dump());
-  CHECK(without_timing(nlohmann::json::parse(two.out)).dump() ==
-        without_timing(nlohmann::json::parse(again.out)).dump());
+  CHECK(without_timing(one.out) == without_timing(two.out));
+  CHECK(without_timing(two.out) == without_timing(again.out));
 
   // A prediction learner too: on two threads its exact reference (the policy's value) is
   // solved beside the runs, on one before them; the output must not show which.
@@ -100,8 +107,7 @@ TEST_CASE("the same seed gives the same JSON on one and two threads and when rep
   const auto p2 = run_mdplab(with_threads(predict, "2"));
   REQUIRE(p1.exit_code == 0);
   REQUIRE(p2.exit_code == 0);
-  CHECK(without_timing(nlohmann::json::parse(p1.out)).dump() ==
-        without_timing(nlohmann::json::parse(p2.out)).dump());
+  CHECK(without_timing(p1.out) == without_timing(p2.out));
 
   // The solvers parallelise over states with OpenMP: the thread count must not show either.
   // (Large enough for the parallel loops to engage; the LP is left out: Clp is slow on random
@@ -116,7 +122,6 @@ TEST_CASE("the same seed gives the same JSON on one and two threads and when rep
     const auto s1 = run_mdplab(solve, t1);
     const auto s2 = run_mdplab(solve, t2);
     REQUIRE(s1.exit_code == 0);
-    CHECK(without_timing(nlohmann::json::parse(s1.out)).dump() ==
-          without_timing(nlohmann::json::parse(s2.out)).dump());
+    CHECK(without_timing(s1.out) == without_timing(s2.out));
   }
 }
