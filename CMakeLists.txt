@@ -13,12 +13,19 @@ endif()
 option(MDPLAB_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MDPLAB_BUILD_BENCH "Build the Google Benchmark suite (bench/)" ON)
 option(MDPLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# Unity builds compile each target's sources in batches of CMAKE_UNITY_BUILD_BATCH_SIZE (8):
+# Unity builds compile each target's sources in batches of CMAKE_UNITY_BUILD_BATCH_SIZE (32):
 # the headers (the standard library, Eigen, Catch2, CLI11, json) are parsed and their templates
 # instantiated once per batch instead of once per file, which roughly halves a fresh build.
-# -DCMAKE_UNITY_BUILD=OFF builds file by file (docs/reliability.md, "Build time").
+# Measured on the sanitizer build, fresh, 2 cores: 471 s at CMake's default of 8 files a batch,
+# 437 s at 16, 402 s at 32, still on both cores (1.97 of 2 busy). A batch never mixes files
+# that clash (cmake/MdplabUnity.cmake), and every target also compiles as one batch. An edit
+# recompiles its whole batch; -DCMAKE_UNITY_BUILD_BATCH_SIZE=8 (or -DCMAKE_UNITY_BUILD=OFF, file
+# by file) suits a long edit-compile session better (docs/reliability.md, "Build time").
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
+endif()
+if(NOT DEFINED CMAKE_UNITY_BUILD_BATCH_SIZE)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 32)
 endif()
 # The real model files kept beside the repository (../shared/data); tests skip with a message
 # when the folder is absent.
