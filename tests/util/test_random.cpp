@@ -54,3 +54,15 @@ TEST_CASE("normal draws have mean 0 and variance 1", "[util][rng]") {
   CHECK(std::abs(sum / n) < 0.011);
   CHECK(std::abs(sum2 / n - 1.0) < 0.016);
 }
+
+TEST_CASE("peek tells the next draw without advancing the generator", "[util][rng]") {
+  // The interleaved runs prefetch the alias slot a step will read from peek(): a wrong value
+  // would only waste the prefetch, so nothing else would catch it.
+  Rng r(5, 2), copy(5, 2);
+  for (int i = 0; i < 1000; ++i) {
+    const auto seen = r.peek();
+    CHECK(r.peek() == seen);  // peeking twice changes nothing
+    CHECK(r() == seen);
+    CHECK(copy() == seen);  // and the stream is the one without peeks
+  }
+}
