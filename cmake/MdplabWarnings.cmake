@@ -20,6 +20,13 @@ if(MDPLAB_SANITIZE)
                          $<IF:$<BOOL:$<TARGET_PROPERTY:MDPLAB_SANITIZE_O0>>,-O0,-O1>
                          -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=undefined)
+  # GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> (std::function moved into
+  # an NFA state) once the sanitizers' instrumentation is inlined around it: 22-40 warnings per
+  # fresh build from the layer check and a unit-test batch, none in the Release build, which
+  # keeps the warning. (GCC's manual: the sanitizers can make this warning report false
+  # positives.) The sanitizers themselves check the reads it guesses at.
+  target_compile_options(mdplab_options INTERFACE
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_compile_definitions(mdplab_options INTERFACE _GLIBCXX_ASSERTIONS)
   target_link_options(mdplab_options INTERFACE -fsanitize=address,undefined)
 endif()
