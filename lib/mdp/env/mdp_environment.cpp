@@ -5,11 +5,8 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #include "mdp/model/error.hpp"
+#include "mdp/util/huge_pages.hpp"
 
 namespace mdp {
 
@@ -26,15 +23,15 @@ MdpSampler::MdpSampler(const Mdp& m) : m_(&m) {
   // Per-row alias tables, packed with both candidate outcomes of each column.
   {
     const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(m.num_nonzeros()));
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    const bool big = n * sizeof(Slot) >= 2 * kHuge;
-    const std::size_t align = big ? kHuge : alignof(Slot);
-    const std::size_t bytes = (n * sizeof(Slot) + align - 1) / align * align;
-    void* p = std::aligned_alloc(align, bytes);
-    if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (big) madvise(p, bytes, MADV_HUGEPAGE);  // a hint: failure only costs speed
-#endif
+    const std::size_t bytes = n * sizeof(Slot);
+    void* p = nullptr;
+    if (bytes >= 2 * kHugePageBytes) {
+      p = allocate_huge_pages(bytes);
+    } else {
+      p = std::aligned_alloc(alignof(Slot),
+                             (bytes + alignof(Slot) - 1) / alignof(Slot) * alignof(Slot));
+      if (!p) throw std::bad_alloc();
+    }
     slots_.reset(static_cast<Slot*>(p));
   }
   std::vector<AliasColumn> cols;

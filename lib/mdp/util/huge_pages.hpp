@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Value vectors backed by transparent huge pages, for the vectors a sweep gathers from.
+/// Storage backed by transparent huge pages: the value vectors a sweep gathers from, the
+/// learners' tables and the sampler's alias slots.
 
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +14,23 @@
 #endif
 
 namespace mdp {
+
+/// The size of a transparent huge page on x86-64 Linux.
+inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
+/// At least `bytes` of storage aligned to `kHugePageBytes`, rounded up to whole huge pages and
+/// advised to THP before anything is written to it (pages already touched stay small); release
+/// it with `std::free`. The advice is only a hint: where THP is off or `madvise` fails, this is
+/// ordinary memory. Throws `std::bad_alloc` when memory runs out.
+inline void* allocate_huge_pages(std::size_t bytes) {
+  const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  void* p = std::aligned_alloc(kHugePageBytes, rounded);
+  if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure only costs speed
+#endif
+  return p;
+}
 
 /// `n` copies of `value` in a `std::vector` whose storage the kernel is asked to back with
 /// transparent huge pages (2 MB) when it is large.
@@ -27,7 +45,7 @@ inline std::vector<double> huge_page_vector(std::size_t n, double value) {
   std::vector<double> v;
   v.reserve(n);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  constexpr std::uintptr_t kHuge = kHugePageBytes;
   if (n * sizeof(double) >= 2 * kHuge) {
     const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
     const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
@@ -53,7 +71,7 @@ template <class T>
 struct HugePageAllocator {
   using value_type = T;  ///< the element type
   /// Arrays of at least this many bytes are placed on huge pages.
-  static constexpr std::size_t kHuge = std::size_t{2} << 20;
+  static constexpr std::size_t kHuge = kHugePageBytes;
 
   /// A stateless allocator.
   HugePageAllocator() noexcept = default;
@@ -69,13 +87,7 @@ struct HugePageAllocator {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHuge) return static_cast<T*>(::operator new(bytes));
-    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-    void* p = std::aligned_alloc(kHuge, rounded);
-    if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure only costs speed
-#endif
-    return static_cast<T*>(p);
+    return static_cast<T*>(allocate_huge_pages(bytes));
   }
   /// Returns storage from `allocate(n)`.
   void deallocate(T* p, std::size_t n) noexcept {
