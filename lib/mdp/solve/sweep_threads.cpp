@@ -122,9 +122,9 @@ bool cores_idle_for(int threads) {
   const int running = machine_running_tasks(), own = own_running_threads();
   if (cores <= 0 || running < 0 || own < 0) return false;
   // What else is runnable: the machine's count less this process's (an OpenMP worker still
-  // spinning after the last parallel region is ours, not load). One reading: the kernel's
-  // count is stable over the ~100 µs a few readings take, and a wrong answer costs at most one
-  // scheduler time slice (the first serial probe, kFirstSerialProbeSeconds).
+  // spinning after the last parallel region is ours, not load). One reading: repeated readings
+  // within a solve's start gave the same count, and a wrong answer costs about one scheduler
+  // time slice before the first serial probe (kStallSeconds).
   const int others = std::max(0, running - own);
   return others + threads <= cores;
 }
@@ -146,7 +146,8 @@ AdaptiveSweeps::AdaptiveSweeps(std::int64_t work, SweepThreads mode, int threads
       report_.measured = adaptive_;
       interval_ = std::numeric_limits<std::int64_t>::max();  // the first probe is timed
       if (adaptive_ && start_parallel) {
-        // The team fits on idle cores: start parallel, and time serial after a few sweeps.
+        // The team fits on idle cores: start parallel; serial is timed once the parallel sweeps
+        // took kFirstSerialProbeSeconds, or at the first stall (first_probe_due).
         chosen_parallel_ = next_parallel_ = true;
         report_.started_parallel = true;
       }
