@@ -220,3 +220,65 @@ TEST_CASE("clones share the sampler and keep their own state", "[env]") {
   CHECK(clone->observation() == 0);
   CHECK(clone->model() == &m);
 }
+
+TEST_CASE("a uniform model's offsets are computed, and they are the ones the model stores",
+          "[env]") {
+  // On a model where every state has A rows and every row n nonzeros the sampler and the
+  // learners' layout compute row and slot offsets (s·A + a, k·n) instead of loading them. Each
+  // model below is checked against its own stored offsets, and each row is sampled: the
+  // reward 100·s + 10·a + s' names the row the outcome came from, so a wrong offset would
+  // show as a reward of another row, and a chi-square test checks the frequencies.
+  auto build = [](bool uniform) {
+    mdp::MdpBuilder b;
+    b.add_states(4);
+    for (int a = 0; a < 3; ++a) b.add_action("a" + std::to_string(a));
+    const std::vector<double> p{0.5, 0.3, 0.2};
+    for (mdp::StateIndex s = 0; s < 4; ++s)
+      for (int a = 0; a < 3; ++a) {
+        // Not uniform: state 1 has two actions, and row (2, 0) has a single successor.
+        if (!uniform && s == 1 && a == 2) continue;
+        if (!uniform && s == 2 && a == 0) {
+          b.add_transition(s, a, 3, 1.0, 100.0 * s + 10.0 * a + 3);
+          continue;
+        }
+        for (int j = 0; j < 3; ++j) {
+          const mdp::StateIndex t = (s + 1 + j) % 4;
+          b.add_transition(s, a, t, p[j], 100.0 * s + 10.0 * a + t);
+        }
+      }
+    b.set_start_state(0);
+    return b.build();
+  };
+  for (const bool uniform : {true, false}) {
+    INFO((uniform ? "uniform" : "not uniform"));
+    const mdp::Mdp m = build(uniform);
+    mdp::MdpEnvironment env(m);
+    const mdp::ActionLayout layout(env);
+    mdp::Rng rng(7);
+    for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
+      CHECK(layout.begin(s) == m.row_begin(s));
+      CHECK(layout.end(s) == m.row_end(s));
+      CHECK(layout.size(s) == m.num_actions_in(s));
+      for (int a = 0; a < m.num_actions_in(s); ++a) {
+        const mdp::RowIndex k = m.row_begin(s) + a;
+        CHECK(env.sampler()->row(s, a) == k);
+        const long n = 30000;
+        std::vector<long> counts(static_cast<std::size_t>(m.nz_end(k) - m.nz_begin(k)), 0);
+        std::vector<double> p;
+        for (mdp::NonzeroIndex j = m.nz_begin(k); j < m.nz_end(k); ++j)
+          p.push_back(m.probabilities()[j]);
+        for (long i = 0; i < n; ++i) {
+          env.reset_to(s, rng);
+          const mdp::StepResult r = env.step(a, rng);
+          REQUIRE(r.reward == 100.0 * s + 10.0 * a + r.next);
+          mdp::NonzeroIndex j = m.nz_begin(k);
+          while (j < m.nz_end(k) && m.next_states()[j] != r.next) ++j;
+          REQUIRE(j < m.nz_end(k));
+          ++counts[static_cast<std::size_t>(j - m.nz_begin(k))];
+        }
+        // df = 2: the 99.9% quantile is 13.816.
+        if (counts.size() == 3) CHECK(chi_square(counts, p, n) < 13.816);
+      }
+    }
+  }
+}

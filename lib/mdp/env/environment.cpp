@@ -25,6 +25,13 @@ ActionLayout::ActionLayout(const Environment& env) : shared_(env.action_offsets(
   }
   offsets_ = shared_->data();
   size_ = shared_->size();
+  if (size_ >= 2 && offsets_[1] > 0) {
+    const std::int64_t a = offsets_[1];
+    bool uniform = true;
+    for (std::size_t s = 0; uniform && s < size_; ++s)
+      uniform = offsets_[s] == static_cast<std::int64_t>(s) * a;
+    if (uniform) stride_ = a;
+  }
 }
 
 StateIndex ActionLayout::state_of(std::int64_t slot) const noexcept {

@@ -145,11 +145,15 @@ class ActionLayout {
   /// Total number of slots.
   std::int64_t num_slots() const noexcept { return offsets_[size_ - 1]; }
   /// First slot of observation `s`.
-  std::int64_t begin(StateIndex s) const noexcept { return offsets_[s]; }
+  std::int64_t begin(StateIndex s) const noexcept { return stride_ ? s * stride_ : offsets_[s]; }
   /// One past the last slot of observation `s`.
-  std::int64_t end(StateIndex s) const noexcept { return offsets_[s + 1]; }
+  std::int64_t end(StateIndex s) const noexcept {
+    return stride_ ? (s + 1) * stride_ : offsets_[s + 1];
+  }
   /// Number of actions of observation `s`.
-  int size(StateIndex s) const noexcept { return static_cast<int>(offsets_[s + 1] - offsets_[s]); }
+  int size(StateIndex s) const noexcept {
+    return static_cast<int>(stride_ ? stride_ : offsets_[s + 1] - offsets_[s]);
+  }
   /// The observation a slot belongs to (binary search).
   StateIndex state_of(std::int64_t slot) const noexcept;
   /// Slot offsets, size num_states()+1.
@@ -161,6 +165,10 @@ class ActionLayout {
   std::shared_ptr<const std::vector<std::int64_t>> shared_;
   const std::int64_t* offsets_ = nullptr;
   std::size_t size_ = 0;
+  // The number of actions when every observation has the same (offsets_[s] = s·stride_), so
+  // that a lookup is computed rather than loaded (one dependent load fewer per learner step on
+  // a large table); 0 otherwise.
+  std::int64_t stride_ = 0;
 };
 
 }  // namespace mdp

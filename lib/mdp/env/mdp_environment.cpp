@@ -57,6 +57,18 @@ MdpSampler::MdpSampler(const Mdp& m) : m_(&m) {
   action_offsets_ = std::make_shared<const std::vector<std::int64_t>>(m.state_rows().begin(),
                                                                       m.state_rows().end());
 
+  // Uniform strides (see row_stride_).
+  {
+    const RowIndex a = S > 0 ? m.row_end(0) - m.row_begin(0) : 0;
+    bool uniform = a > 0;
+    for (StateIndex s = 0; uniform && s <= S; ++s) uniform = m.state_rows()[s] == s * a;
+    if (uniform) row_stride_ = a;
+    const NonzeroIndex n = m.num_rows() > 0 ? m.nz_end(0) - m.nz_begin(0) : 0;
+    uniform = n > 0;
+    for (RowIndex k = 0; uniform && k <= m.num_rows(); ++k) uniform = m.row_nonzeros()[k] == k * n;
+    if (uniform) nz_stride_ = n;
+  }
+
   // The start distribution.
   start_.assign(static_cast<std::size_t>(S), 0.0);
   const auto& given = m.start_distribution();

@@ -43,8 +43,8 @@ class MdpSampler {
   /// Samples a successor of row `k` with probability P(s'|s,a): one call of `rng()`, none when
   /// the row is deterministic.
   Outcome sample(RowIndex k, Rng& rng) const noexcept {
-    const NonzeroIndex first = m_->nz_begin(k);
-    const auto n = static_cast<std::uint64_t>(m_->nz_end(k) - first);
+    const NonzeroIndex first = nz_stride_ ? k * nz_stride_ : m_->nz_begin(k);
+    const auto n = static_cast<std::uint64_t>(nz_stride_ ? nz_stride_ : m_->nz_end(k) - first);
     const Slot* slot = &slots_[static_cast<std::size_t>(first)];
     int which = 0;
     if (n > 1) {
@@ -61,8 +61,8 @@ class MdpSampler {
   /// (`Rng::peek`; the generator is not advanced). Reads row `k`'s nonzero offsets, which
   /// `prefetch_row_offsets` can bring in beforehand.
   void prefetch(RowIndex k, const Rng& rng) const noexcept {
-    const NonzeroIndex first = m_->nz_begin(k);
-    const auto n = static_cast<std::uint64_t>(m_->nz_end(k) - first);
+    const NonzeroIndex first = nz_stride_ ? k * nz_stride_ : m_->nz_begin(k);
+    const auto n = static_cast<std::uint64_t>(nz_stride_ ? nz_stride_ : m_->nz_end(k) - first);
     std::size_t at = static_cast<std::size_t>(first);
     if (n > 1) at += split_draw(rng.peek(), n).column;
     prefetch_line(slots_.get() + at);
@@ -71,7 +71,13 @@ class MdpSampler {
   /// `sample` read for a step from `s`). Reads `s`'s row offset, a small array that usually
   /// stays in cache.
   void prefetch_row_offsets(StateIndex s) const noexcept {
+    if (nz_stride_ && row_stride_) return;  // computed, nothing to fetch
     prefetch_line(m_->row_nonzeros().data() + m_->row_begin(s));
+  }
+
+  /// Row `a` of state `s` (`m.row_begin(s) + a`), computed without a load on a uniform model.
+  RowIndex row(StateIndex s, int a) const noexcept {
+    return (row_stride_ ? s * row_stride_ : m_->row_begin(s)) + a;
   }
 
   /// Samples a start state (one call of `rng()`, none when the start is a single state).
@@ -108,6 +114,11 @@ class MdpSampler {
   // step on a big model touches one random slot, and 4 KB pages would add a TLB miss to it.
   std::unique_ptr<Slot[], FreeSlots> slots_;
   std::shared_ptr<const std::vector<std::int64_t>> action_offsets_;
+  // On a uniform model (every state has the same number of rows, every row the same number
+  // of nonzeros, as `random` has) the offsets a step needs are computed rather than loaded:
+  // two dependent loads fewer on each step's chain. 0 when the model is not uniform.
+  RowIndex row_stride_ = 0;
+  NonzeroIndex nz_stride_ = 0;
   std::vector<double> start_;
   std::vector<StateIndex> start_states_;
   AliasTable start_table_;
@@ -150,7 +161,7 @@ class MdpEnvironment final : public Environment {
     return s_ = sampler_->sample_start(rng);
   }
   StepResult step(int action, Rng& rng) override {
-    const MdpSampler::Outcome o = sampler_->sample(m_->row_begin(s_) + action, rng);
+    const MdpSampler::Outcome o = sampler_->sample(sampler_->row(s_, action), rng);
     s_ = o.next;
     ++t_;
     return {.next = o.next,
@@ -165,7 +176,7 @@ class MdpEnvironment final : public Environment {
   }
   /// Prefetches the alias slot the step will sample (see `MdpSampler::prefetch`).
   void prefetch_step(int action, const Rng& rng) const noexcept override {
-    sampler_->prefetch(m_->row_begin(s_) + action, rng);
+    sampler_->prefetch(sampler_->row(s_, action), rng);
   }
   /// Prefetches the row offsets of `s` (see `MdpSampler::prefetch_row_offsets`).
   void prefetch_state(StateIndex s) const noexcept override {
