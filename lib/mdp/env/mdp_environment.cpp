@@ -3,12 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <new>
 
 #include "mdp/model/error.hpp"
 #include "mdp/util/huge_pages.hpp"
 
 namespace mdp {
+
+namespace {
+// Nonzeros from which the tables are built on several threads (below, a thread team costs
+// more than it saves).
+constexpr NonzeroIndex kParallelBuild = NonzeroIndex{1} << 17;
+}  // namespace
 
 void MdpSampler::FreeSlots::operator()(Slot* p) const noexcept {
   std::free(p);
@@ -34,40 +41,47 @@ MdpSampler::MdpSampler(const Mdp& m) : m_(&m) {
     }
     slots_.reset(static_cast<Slot*>(p));
   }
-  std::vector<AliasColumn> cols;
-  std::vector<double> q;
-  std::vector<std::uint32_t> idx;
   const auto next = m.next_states();
   const auto prob = m.probabilities();
   const auto rew = m.rewards();
   auto code = [&](StateIndex s) { return m.is_terminal(s) ? ~s : s; };
-  for (RowIndex k = 0; k < m.num_rows(); ++k) {
-    const NonzeroIndex b = m.nz_begin(k), e = m.nz_end(k);
-    const auto n = static_cast<std::size_t>(e - b);
-    cols.resize(n);
-    build_alias_columns(prob.subspan(static_cast<std::size_t>(b), n), cols, q, idx);
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto self = static_cast<std::size_t>(b) + j;
-      const auto alias = static_cast<std::size_t>(b) + cols[j].alias;
-      slots_[self] =
-          Slot{cols[j].threshold, {code(next[self]), code(next[alias])}, {rew[self], rew[alias]}};
+  // Each row's table depends on that row alone, so the rows are built in parallel (on the
+  // caller's OpenMP threads) and the tables are the same for any thread count.
+  const RowIndex R = m.num_rows();
+  std::exception_ptr failure;
+#pragma omp parallel if (m.num_nonzeros() >= kParallelBuild)
+  {
+    std::vector<AliasColumn> cols;
+    std::vector<double> q;
+    std::vector<std::uint32_t> idx;
+#pragma omp for schedule(static)
+    for (RowIndex k = 0; k < R; ++k) {
+      const NonzeroIndex b = m.nz_begin(k), e = m.nz_end(k);
+      const auto n = static_cast<std::size_t>(e - b);
+      cols.resize(n);
+      try {
+        build_alias_columns(prob.subspan(static_cast<std::size_t>(b), n), cols, q, idx);
+      } catch (...) {
+        // Cannot happen for a validated model, but no exception may leave the parallel region.
+#pragma omp critical(mdp_sampler_failure)
+        if (!failure) failure = std::current_exception();
+        continue;
+      }
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto self = static_cast<std::size_t>(b) + j;
+        const auto alias = static_cast<std::size_t>(b) + cols[j].alias;
+        slots_[self] =
+            Slot{cols[j].threshold, {code(next[self]), code(next[alias])}, {rew[self], rew[alias]}};
+      }
     }
   }
+  if (failure) std::rethrow_exception(failure);
 
   action_offsets_ = std::make_shared<const std::vector<std::int64_t>>(m.state_rows().begin(),
                                                                       m.state_rows().end());
 
-  // Uniform strides (see row_stride_).
-  {
-    const RowIndex a = S > 0 ? m.row_end(0) - m.row_begin(0) : 0;
-    bool uniform = a > 0;
-    for (StateIndex s = 0; uniform && s <= S; ++s) uniform = m.state_rows()[s] == s * a;
-    if (uniform) row_stride_ = a;
-    const NonzeroIndex n = m.num_rows() > 0 ? m.nz_end(0) - m.nz_begin(0) : 0;
-    uniform = n > 0;
-    for (RowIndex k = 0; uniform && k <= m.num_rows(); ++k) uniform = m.row_nonzeros()[k] == k * n;
-    if (uniform) nz_stride_ = n;
-  }
+  row_stride_ = m.uniform_rows();
+  nz_stride_ = m.uniform_row_nonzeros();
 
   // The start distribution.
   start_.assign(static_cast<std::size_t>(S), 0.0);

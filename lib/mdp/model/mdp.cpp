@@ -138,6 +138,20 @@ Mdp::Mdp(MdpData data, double row_sum_tolerance) : d_(std::move(data)) {
     }
   }
 
+  // The uniform strides (uniform_rows, uniform_row_nonzeros).
+  {
+    const RowIndex a = d_.state_rows[1];
+    bool uniform = a > 0;
+    for (std::size_t s = 0; uniform && s <= S; ++s)
+      uniform = d_.state_rows[s] == static_cast<RowIndex>(s) * a;
+    if (uniform) uniform_rows_ = a;
+    const NonzeroIndex n = R > 0 ? d_.row_nonzeros[1] : 0;
+    uniform = n > 0;
+    for (std::size_t k = 0; uniform && k <= R; ++k)
+      uniform = d_.row_nonzeros[k] == static_cast<NonzeroIndex>(k) * n;
+    if (uniform) uniform_row_nonzeros_ = n;
+  }
+
   if (!d_.start.empty()) {
     if (d_.start.size() != S)
       fail("the start distribution has " + std::to_string(d_.start.size()) + " entries for " +

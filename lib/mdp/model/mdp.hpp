@@ -87,6 +87,12 @@ class Mdp {
   /// One past the last nonzero of row `k`.
   NonzeroIndex nz_end(RowIndex k) const noexcept { return d_.row_nonzeros[k + 1]; }
 
+  /// A when every state has exactly A ≥ 1 rows (no terminal state), else 0. Kernels use it to
+  /// compute row offsets (s·A) rather than load them.
+  RowIndex uniform_rows() const noexcept { return uniform_rows_; }
+  /// n when every row has exactly n nonzeros (and there is at least one row), else 0.
+  NonzeroIndex uniform_row_nonzeros() const noexcept { return uniform_row_nonzeros_; }
+
   /// Row offsets per state, size S+1.
   std::span<const RowIndex> state_rows() const noexcept { return d_.state_rows; }
   /// Nonzero offsets per row, size R+1.
@@ -131,6 +137,8 @@ class Mdp {
  private:
   MdpData d_;
   std::vector<double> expected_reward_;
+  RowIndex uniform_rows_ = 0;
+  NonzeroIndex uniform_row_nonzeros_ = 0;
 };
 
 /// Text for diagnostics: `state 'name', action 'name'` of row `k`.
