@@ -119,11 +119,61 @@ double solve_refined(const UmfPackLU& lu, const PolicySystem& sys, const std::ve
 // through a blocked layout of the policy's rows (entry i of state s is rows()[i], as in the
 // system). The model's successors are strictly increasing in every row, so the blocked order
 // of each row's terms is the model's order and the two give the same bits.
+//
+// Or through a compact copy of the policy's rows (`CompactRows`), the same terms in the same
+// order as `PolicySystem::multiply`.
+struct CompactRows {
+  std::vector<std::size_t> row_nz;  // per entry i of the system's rows(): its first nonzero here
+  std::vector<StateIndex> next;
+  std::vector<double> prob;
+};
+
+// Whether iterative evaluation copies the policy's rows out of the model (`CompactRows`): with
+// several actions per state a policy's rows are a fraction of the model's, every A-th row of
+// it, and BiCGSTAB reads them twice per iteration. Copied, they stream contiguously and, up to
+// about 10⁵–10⁶ states, stay in the cache between iterations instead of being fetched from a
+// model several times larger (measured in docs/performance.md: `mdplab learn` on random 10⁵,
+// whose metrics evaluate each run's greedy policy). The copy costs 12 bytes per nonzero of
+// P_π, at most half the model's own transition arrays, and one pass over them.
+bool use_compact_rows(const PolicySystem& sys, SweepLayout layout) {
+  return layout == SweepLayout::automatic &&
+         2 * sys.nonzeros() <= static_cast<std::size_t>(sys.mdp().num_nonzeros());
+}
+
+CompactRows compact_rows(const PolicySystem& sys) {
+  const Mdp& m = sys.mdp();
+  CompactRows c;
+  const auto& rows = sys.rows();
+  c.row_nz.resize(rows.size() + 1);
+  c.row_nz[0] = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    c.row_nz[i + 1] =
+        c.row_nz[i] + static_cast<std::size_t>(m.nz_end(rows[i]) - m.nz_begin(rows[i]));
+  c.next.resize(c.row_nz.back());
+  c.prob.resize(c.row_nz.back());
+  const auto next = m.next_states();
+  const auto prob = m.probabilities();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto b = static_cast<std::size_t>(m.nz_begin(rows[i]));
+    const std::size_t n = c.row_nz[i + 1] - c.row_nz[i];
+    std::copy_n(next.begin() + static_cast<std::ptrdiff_t>(b), n,
+                c.next.begin() + static_cast<std::ptrdiff_t>(c.row_nz[i]));
+    std::copy_n(prob.begin() + static_cast<std::ptrdiff_t>(b), n,
+                c.prob.begin() + static_cast<std::ptrdiff_t>(c.row_nz[i]));
+  }
+  return c;
+}
+
 class PolicyProduct {
  public:
-  PolicyProduct(const PolicySystem& sys, const BlockedRows* blocked)
-      : sys_(sys), blocked_(blocked) {}
+  PolicyProduct(const PolicySystem& sys, const BlockedRows* blocked,
+                const CompactRows* compact = nullptr)
+      : sys_(sys), blocked_(blocked), compact_(compact) {}
   void operator()(const double* x, double* y) const {
+    if (compact_) {
+      multiply_compact(x, y);
+      return;
+    }
     if (!blocked_) {
       sys_.multiply(x, y);
       return;
@@ -143,8 +193,32 @@ class PolicyProduct {
   }
 
  private:
+  // PolicySystem::multiply's loop over the compact copy.
+  void multiply_compact(const double* x, double* y) const {
+    const CompactRows& c = *compact_;
+    const double g = sys_.discount();
+    const double* w = sys_.weights().data();
+    const std::size_t* row_nz = c.row_nz.data();
+    const StateIndex* next = c.next.data();
+    const double* prob = c.prob.data();
+    const StateIndex S = sys_.size();
+#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(sys_.nonzeros()) >= \
+                                              kParallelWork)
+    for (StateIndex s = 0; s < S; ++s) {
+      const auto [b, e] = sys_.state_range(s);
+      double acc = 0.0;
+      for (std::size_t i = b; i < e; ++i) {
+        double row = 0.0;
+        for (std::size_t j = row_nz[i]; j < row_nz[i + 1]; ++j) row += prob[j] * x[next[j]];
+        acc += w[i] * row;
+      }
+      y[s] = x[s] - g * acc;
+    }
+  }
+
   const PolicySystem& sys_;
   const BlockedRows* blocked_;
+  const CompactRows* compact_;
 };
 
 // Dot products summed in fixed blocks, then block sums in order: the result is the same for
@@ -419,7 +493,9 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
       blocked.emplace(sys.mdp(), sys.rows(), offsets, options.sweep.column_block,
                       options.sweep.row_block);
     }
-    const PolicyProduct multiply(sys, blocked ? &*blocked : nullptr);
+    std::optional<CompactRows> compact;
+    if (!blocked && use_compact_rows(sys, options.sweep.layout)) compact = compact_rows(sys);
+    const PolicyProduct multiply(sys, blocked ? &*blocked : nullptr, compact ? &*compact : nullptr);
     // The norm of the inverse first: 1/(1−γ) when γ < 1, else from τ (needed to know how
     // small the residual must be).
     if (gamma < 1.0) {

@@ -30,4 +30,27 @@ inline double row_dot(const double* prob, const StateIndex* next, const double* 
   return acc;
 }
 
+/// `row_dot` for a row far enough from the model's end that every prefetch stays inside it
+/// (`e + kGatherPrefetch <= last + 1`): the same sum in the same order, without the clamp.
+inline double row_dot_inside(const double* prob, const StateIndex* next, const double* x,
+                             NonzeroIndex b, NonzeroIndex e) noexcept {
+  double acc = 0.0;
+  for (NonzeroIndex j = b; j < e; ++j) {
+    __builtin_prefetch(x + next[j + kGatherPrefetch]);
+    acc += prob[j] * x[next[j]];
+  }
+  return acc;
+}
+
+/// `row_dot_inside` for a row of exactly `N` nonzeros, unrolled by the compiler.
+template <int N>
+inline double row_dot_fixed(const double* prob, const StateIndex* next, const double* x) noexcept {
+  double acc = 0.0;
+  for (int j = 0; j < N; ++j) {
+    __builtin_prefetch(x + next[j + kGatherPrefetch]);
+    acc += prob[j] * x[next[j]];
+  }
+  return acc;
+}
+
 }  // namespace mdp

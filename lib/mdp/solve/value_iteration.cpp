@@ -42,7 +42,12 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
   return bellman_sweep(m, v, out, greedy, parallel_sweep(m));
 }
 
-std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vector<double>& out,
+namespace {
+
+// The Jacobi sweep's state loop; N > 0 for a model whose rows all have N nonzeros (the inner
+// product unrolled, the same sum in the same order), 0 for any model.
+template <int N>
+std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>& out,
                            Policy& greedy, bool parallel) {
   const StateIndex S = m.num_states();
   const double gamma = m.discount();
@@ -51,7 +56,6 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
   const StateIndex* next = m.next_states().data();
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
-  const double* vin = v.data();
   const NonzeroIndex last = m.num_nonzeros() - 1;
   std::int64_t changes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel)
@@ -63,8 +67,17 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
     }
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
+    // Whether every prefetch of this state's rows stays inside the model (no clamp needed).
+    const bool inside = nz[e] + kGatherPrefetch <= last + 1;
     for (RowIndex k = b; k < e; ++k) {
-      const double q = r[k] + gamma * row_dot(prob, next, vin, nz[k], nz[k + 1], last);
+      double d;
+      if constexpr (N > 0)
+        d = inside ? row_dot_fixed<N>(prob + nz[k], next + nz[k], vin)
+                   : row_dot(prob, next, vin, nz[k], nz[k] + N, last);
+      else
+        d = inside ? row_dot_inside(prob, next, vin, nz[k], nz[k + 1])
+                   : row_dot(prob, next, vin, nz[k], nz[k + 1], last);
+      const double q = r[k] + gamma * d;
       if (q > best) {
         best = q;
         best_row = k;
@@ -77,6 +90,33 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
     }
   }
   return changes;
+}
+
+}  // namespace
+
+std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vector<double>& out,
+                           Policy& greedy, bool parallel) {
+  const double* vin = v.data();
+  switch (m.uniform_row_nonzeros()) {
+    case 2:
+      return jacobi_states<2>(m, vin, out, greedy, parallel);
+    case 3:
+      return jacobi_states<3>(m, vin, out, greedy, parallel);
+    case 4:
+      return jacobi_states<4>(m, vin, out, greedy, parallel);
+    case 5:
+      return jacobi_states<5>(m, vin, out, greedy, parallel);
+    case 6:
+      return jacobi_states<6>(m, vin, out, greedy, parallel);
+    case 8:
+      return jacobi_states<8>(m, vin, out, greedy, parallel);
+    case 12:
+      return jacobi_states<12>(m, vin, out, greedy, parallel);
+    case 16:
+      return jacobi_states<16>(m, vin, out, greedy, parallel);
+    default:
+      return jacobi_states<0>(m, vin, out, greedy, parallel);
+  }
 }
 
 std::int64_t bellman_sweep(const Mdp& m, const BlockedRows& blocked, const std::vector<double>& v,
