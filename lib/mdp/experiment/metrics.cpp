@@ -1,5 +1,7 @@
 #include "mdp/experiment/metrics.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -164,9 +166,19 @@ MetricsSummary summarize_runs(const Mdp& m, const ExactReference& ref,
     };
     const std::size_t threads = std::max<std::size_t>(
         1, std::min(static_cast<std::size_t>(std::max(result.threads, 1)), result.runs.size()));
+    // With the runs spread over the threads, each evaluation keeps to its own thread: the
+    // solver's OpenMP loops would otherwise start a team per worker (a new thread's team size
+    // is the process default, not the caller's), two or more threads per core.
     std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+    for (std::size_t t = 1; t < threads; ++t)
+      pool.emplace_back([&] {
+        omp_set_num_threads(1);
+        worker();
+      });
+    const int caller_team = omp_get_max_threads();
+    if (threads > 1) omp_set_num_threads(1);
     worker();
+    omp_set_num_threads(caller_team);
     for (auto& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
   }

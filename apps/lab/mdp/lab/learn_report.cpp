@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <future>
 
 #include "mdp/lab/duel_render.hpp"
 #include "mdp/lab/render.hpp"
@@ -102,16 +104,13 @@ nlohmann::json learn_json(const LearnReport& c) {
   for (const auto& run : r.runs) truncated += run.truncated_episodes;
   j["truncated_episodes"] = truncated;
 
-  j["states"] = m.state_names();
-  const auto v = mdp::mean_state_values(r);
-  nlohmann::json jv = nlohmann::json::array();
-  for (mdp::StateIndex s = 0; s < m.num_states(); ++s)
-    jv.push_back(v.empty() ? 0.0 : m.to_user_value(v[s]));
-  j["v"] = jv;
-  if (control) {
-    const auto q = mdp::mean_action_values(r);
+  // The action values, their names and the majority policy are the largest part of the
+  // document on a big model (three entries per row); with two or more threads they are built
+  // beside the rest. The document is the same either way.
+  auto action_block = [&] {
     nlohmann::json jq = nlohmann::json::array(), names = nlohmann::json::array(),
                    greedy = nlohmann::json::array();
+    const auto q = mdp::mean_action_values(r);
     const auto majority = mdp::majority_greedy(r);
     for (mdp::StateIndex s = 0; s < m.num_states(); ++s) {
       nlohmann::json row = nlohmann::json::array(), an = nlohmann::json::array();
@@ -119,16 +118,29 @@ nlohmann::json learn_json(const LearnReport& c) {
         row.push_back(q.empty() ? 0.0 : m.to_user_value(q[k]));
         an.push_back(m.row_action_name(k));
       }
-      jq.push_back(row);
-      names.push_back(an);
+      jq.push_back(std::move(row));
+      names.push_back(std::move(an));
       if (m.is_terminal(s) || majority.empty())
         greedy.push_back(nullptr);
       else
         greedy.push_back(m.row_action_name(m.row_begin(s) + majority[s]));
     }
-    j["q"] = jq;
-    j["q_actions"] = names;
-    j["greedy_policy"] = greedy;
+    return std::array<nlohmann::json, 3>{std::move(jq), std::move(names), std::move(greedy)};
+  };
+  std::future<std::array<nlohmann::json, 3>> actions;
+  if (control && r.threads >= 2) actions = std::async(std::launch::async, action_block);
+
+  j["states"] = m.state_names();
+  const auto v = mdp::mean_state_values(r);
+  nlohmann::json jv = nlohmann::json::array();
+  for (mdp::StateIndex s = 0; s < m.num_states(); ++s)
+    jv.push_back(v.empty() ? 0.0 : m.to_user_value(v[s]));
+  j["v"] = jv;
+  if (control) {
+    auto [jq, names, greedy] = actions.valid() ? actions.get() : action_block();
+    j["q"] = std::move(jq);
+    j["q_actions"] = std::move(names);
+    j["greedy_policy"] = std::move(greedy);
   }
   if (c.ref) {
     const auto& ref = *c.ref;
