@@ -36,10 +36,12 @@ namespace mdp {
 
 /// Whether a sweep uses the blocked layout.
 enum class SweepLayout {
-  /// The layout measured fastest for the model: today always `unblocked`. On the reference
-  /// machine (docs/performance.md, "Bellman sweeps") the blocked sweep was no faster than the
-  /// prefetching unblocked one at any size up to 10⁶ states, so building it (12 bytes per
-  /// nonzero and two passes over the nonzeros) would not pay.
+  /// The layout measured fastest for the model: for sweeps today always `unblocked`. On the
+  /// reference machine (docs/performance.md, "Bellman sweeps") the blocked sweep was no faster
+  /// than the prefetching unblocked one at any size up to 10⁶ states, so building it (12 bytes
+  /// per nonzero and two passes over the nonzeros) would not pay. Iterative policy evaluation
+  /// copies a policy's rows into a compact array when they are at most half of the model's
+  /// (`EvaluationMethod::iterative`); `unblocked` keeps them in the model.
   automatic,
   /// The model's own CSR arrays, row by row (bit-for-bit the historical sweep).
   unblocked,

@@ -25,8 +25,11 @@ enum class EvaluationMethod {
   automatic,
   /// Sparse LU factorisation with UMFPACK (Eigen's `UmfPackLU`), plus iterative refinement.
   direct,
-  /// Jacobi-preconditioned BiCGSTAB, matrix-free (P_π is never stored), with iterative
-  /// refinement.
+  /// Jacobi-preconditioned BiCGSTAB, matrix-free (P_π is never assembled), with iterative
+  /// refinement. When the policy's rows are at most half of the model's (several actions
+  /// per state) and the layout is `automatic`, they are first copied out of the model into one
+  /// contiguous array (12 bytes per nonzero), which the products then stream; the same terms
+  /// in the same order, so the same bits.
   iterative
 };
 

@@ -18,7 +18,8 @@ namespace mdp {
 /// Row s of P_π is Σ_a π(a|s) P(·|s,a); entry s of r_π is Σ_a π(a|s) r(s,a). A terminal state
 /// keeps the identity row with right-hand side 0, so its value is exactly 0. The policy is
 /// stored as weighted rows (one row of weight 1 per state for a deterministic policy); the
-/// transitions are read from the model, never copied.
+/// transitions are read from the model (iterative evaluation may copy the policy's rows into a
+/// compact array: see `EvaluationMethod::iterative`).
 class PolicySystem {
  public:
   /// The system of a deterministic policy (validated; throws `InvalidArgument`).
