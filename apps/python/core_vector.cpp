@@ -269,9 +269,14 @@ void bind_vector_learning(py::module_& m) {
             return py::make_tuple(st.total_reward, st.length, st.terminated, st.truncated);
           },
           py::arg("rng"), py::arg("max_steps") = 0)
+      // The three reads of what the learner learned first bring a derived function up to date
+      // (`prepare_evaluation`: a distilled network is refitted to its table when the table
+      // changed), as the library's run harness does before every greedy evaluation; it does
+      // not change what training does next.
       .def(
           "action_values",
-          [](const PyVectorLearner& l, const Obs& obs) {
+          [](PyVectorLearner& l, const Obs& obs) {
+            l.learner->prepare_evaluation();
             const std::vector<double> s = l.observation(obs, "action_values");
             std::vector<double> q(static_cast<std::size_t>(l.learner->num_actions()));
             l.learner->action_values(s, q);
@@ -280,14 +285,16 @@ void bind_vector_learning(py::module_& m) {
           py::arg("observation"))
       .def(
           "greedy_action",
-          [](const PyVectorLearner& l, const Obs& obs) {
+          [](PyVectorLearner& l, const Obs& obs) {
+            l.learner->prepare_evaluation();
             return l.learner->greedy_action(l.observation(obs, "greedy_action"));
           },
           py::arg("observation"))
       .def(
           "evaluate",
-          [](const PyVectorLearner& l, int episodes, mdp::Rng& rng) {
+          [](PyVectorLearner& l, int episodes, mdp::Rng& rng) {
             if (episodes < 1) throw mdp::InvalidArgument("evaluate: episodes must be >= 1");
+            l.learner->prepare_evaluation();
             std::unique_ptr<mdp::VectorEnvironment> env = l.env->env->clone();
             mdp::GreedyEvaluation g;
             {

@@ -130,6 +130,34 @@ class StepByStep(unittest.TestCase):
         self.assertEqual(g_fast, g_slow)
         self.assertEqual(g_fast, int(np.argmax(q_fast)))
 
+    def test_a_distilled_network_is_refitted_before_it_is_read(self):
+        # distill flies a network fitted to its Q table; the run harness refits it before
+        # every greedy evaluation (prepare_evaluation), and so must evaluate, action_values and
+        # greedy_action from Python — else they read the table, which distill uses only until
+        # its first fit. So a Python loop with run 0's generators must give the final greedy
+        # evaluation mdplab.learn reports for run 0 (drawn from Rng(seed, 2^63 + 0)).
+        seed, episodes, evals = 4, 6, 3
+        settings = dict(bins=4, network="8", fit_steps=300, batch_size=0, optimizer="rprop",
+                        max_episode_steps=80)
+        doc = mdplab.learn("cartpole", "distill", episodes=episodes, runs=1, seed=seed,
+                           eval_episodes=evals, raw=True, **settings)
+        final = doc["per_run"][0]["evaluations"][-1]
+        env = mdplab.VectorEnv("cartpole", max_episode_steps=80)
+        env.rng = mdplab.Rng(seed, 0)
+        del settings["max_episode_steps"]
+        learner = mdplab.VectorLearner(env, "distill", rng=env.rng, **settings)
+        probe = np.array([0.01, -0.02, 0.03, 0.0])
+        for k in range(episodes):
+            learner.run_episode()
+            if k == 2:
+                # Reading between episodes refits, and that must not change training.
+                learner.action_values(probe)
+        g = learner.evaluate(evals, mdplab.Rng(seed, 2**63))
+        self.assertEqual(g["mean_return"], final["mean_return"])
+        self.assertEqual(g["mean_length"], final["mean_length"])
+        q = learner.action_values(probe)
+        self.assertEqual(learner.greedy_action(probe), int(np.argmax(q)))
+
     def test_protocol_errors(self):
         env = mdplab.VectorEnv("mountain-car")
         learner = mdplab.VectorLearner(env, "sarsa-linear", seed=1)
