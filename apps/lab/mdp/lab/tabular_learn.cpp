@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <future>
 
 #include "mdp/experiment/run_pool.hpp"
@@ -84,12 +85,15 @@ std::unique_ptr<TabularLearnRun> run_tabular_learn(LoadedModel model,
   // them: it reads only the model, the runs only the sampler, and nothing of it reaches them,
   // so the output is the same; on one thread it stays before the runs (one thread means one).
   // On random 10^5 the reference is about a sixth of `mdplab learn --runs 8`'s CPU time. The
-  // reference's thread takes the caller's OpenMP thread count, which is per thread (the CLI's
-  // --threads sets it on the main thread only).
+  // reference's thread gets the OpenMP threads the runs leave free, at least one (OpenMP's
+  // thread count is per thread: the CLI's --threads sets it on the main thread only, and a new
+  // thread would otherwise start a team of the process default beside the runs, more threads
+  // than cores).
   std::future<void> reference_done;
   if (!q.no_reference) {
-    if (mdp::pool_threads(static_cast<std::size_t>(q.runs), q.threads) >= 2) {
-      const int omp_threads = omp_get_max_threads();
+    const int runners = mdp::pool_threads(static_cast<std::size_t>(q.runs), q.threads);
+    if (runners >= 2) {
+      const int omp_threads = std::max(1, omp_get_max_threads() - runners);
       reference_done = std::async(std::launch::async, [omp_threads, &compute_reference] {
         omp_set_num_threads(omp_threads);
         compute_reference();
