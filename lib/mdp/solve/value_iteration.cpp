@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/blocked_apply.hpp"
@@ -92,31 +93,23 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   return changes;
 }
 
+// The unrolled kernel for the model's row length when there is one (`Ns`), else the general.
+template <int... Ns>
+std::int64_t jacobi_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m, const double* vin,
+                             std::vector<double>& out, Policy& greedy, bool parallel) {
+  const NonzeroIndex n = m.uniform_row_nonzeros();
+  std::int64_t changes = 0;
+  const bool unrolled =
+      ((n == Ns && (changes = jacobi_states<Ns>(m, vin, out, greedy, parallel), true)) || ...);
+  return unrolled ? changes : jacobi_states<0>(m, vin, out, greedy, parallel);
+}
+
 }  // namespace
 
 std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vector<double>& out,
                            Policy& greedy, bool parallel) {
-  const double* vin = v.data();
-  switch (m.uniform_row_nonzeros()) {
-    case 2:
-      return jacobi_states<2>(m, vin, out, greedy, parallel);
-    case 3:
-      return jacobi_states<3>(m, vin, out, greedy, parallel);
-    case 4:
-      return jacobi_states<4>(m, vin, out, greedy, parallel);
-    case 5:
-      return jacobi_states<5>(m, vin, out, greedy, parallel);
-    case 6:
-      return jacobi_states<6>(m, vin, out, greedy, parallel);
-    case 8:
-      return jacobi_states<8>(m, vin, out, greedy, parallel);
-    case 12:
-      return jacobi_states<12>(m, vin, out, greedy, parallel);
-    case 16:
-      return jacobi_states<16>(m, vin, out, greedy, parallel);
-    default:
-      return jacobi_states<0>(m, vin, out, greedy, parallel);
-  }
+  return jacobi_dispatch(std::integer_sequence<int, 2, 3, 4, 5, 6, 8, 12, 16>{}, m, v.data(), out,
+                         greedy, parallel);
 }
 
 std::int64_t bellman_sweep(const Mdp& m, const BlockedRows& blocked, const std::vector<double>& v,
