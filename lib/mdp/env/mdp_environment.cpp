@@ -80,9 +80,6 @@ MdpSampler::MdpSampler(const Mdp& m) : m_(&m) {
   action_offsets_ = std::make_shared<const std::vector<std::int64_t>>(m.state_rows().begin(),
                                                                       m.state_rows().end());
 
-  row_stride_ = m.uniform_rows();
-  nz_stride_ = m.uniform_row_nonzeros();
-
   // The start distribution.
   start_.assign(static_cast<std::size_t>(S), 0.0);
   const auto& given = m.start_distribution();

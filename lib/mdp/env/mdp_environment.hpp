@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mdp/env/alias_table.hpp"
@@ -43,8 +44,7 @@ class MdpSampler {
   /// Samples a successor of row `k` with probability P(s'|s,a): one call of `rng()`, none when
   /// the row is deterministic.
   Outcome sample(RowIndex k, Rng& rng) const noexcept {
-    const NonzeroIndex first = nz_stride_ ? k * nz_stride_ : m_->nz_begin(k);
-    const auto n = static_cast<std::uint64_t>(nz_stride_ ? nz_stride_ : m_->nz_end(k) - first);
+    const auto [first, n] = row_slots(k);
     const Slot* slot = &slots_[static_cast<std::size_t>(first)];
     int which = 0;
     if (n > 1) {
@@ -61,8 +61,7 @@ class MdpSampler {
   /// (`Rng::peek`; the generator is not advanced). Reads row `k`'s nonzero offsets, which
   /// `prefetch_row_offsets` can bring in beforehand.
   void prefetch(RowIndex k, const Rng& rng) const noexcept {
-    const NonzeroIndex first = nz_stride_ ? k * nz_stride_ : m_->nz_begin(k);
-    const auto n = static_cast<std::uint64_t>(nz_stride_ ? nz_stride_ : m_->nz_end(k) - first);
+    const auto [first, n] = row_slots(k);
     std::size_t at = static_cast<std::size_t>(first);
     if (n > 1) at += split_draw(rng.peek(), n).column;
     prefetch_line(slots_.get() + at);
@@ -71,13 +70,14 @@ class MdpSampler {
   /// `sample` read for a step from `s`). Reads `s`'s row offset, a small array that usually
   /// stays in cache.
   void prefetch_row_offsets(StateIndex s) const noexcept {
-    if (nz_stride_ && row_stride_) return;  // computed, nothing to fetch
+    if (m_->uniform_rows() && m_->uniform_row_nonzeros()) return;  // computed: nothing to fetch
     prefetch_line(m_->row_nonzeros().data() + m_->row_begin(s));
   }
 
   /// Row `a` of state `s` (`m.row_begin(s) + a`), computed without a load on a uniform model.
   RowIndex row(StateIndex s, int a) const noexcept {
-    return (row_stride_ ? s * row_stride_ : m_->row_begin(s)) + a;
+    const RowIndex stride = m_->uniform_rows();
+    return (stride ? s * stride : m_->row_begin(s)) + a;
   }
 
   /// Samples a start state (one call of `rng()`, none when the start is a single state).
@@ -106,6 +106,15 @@ class MdpSampler {
     StateIndex next[2];       // [0] this column's successor, [1] its alias's (~s if terminal)
     double reward[2];         // the matching rewards
   };
+  // Row k's first slot and number of slots. On a uniform model (`Mdp::uniform_row_nonzeros`,
+  // as `random` is) they are computed rather than loaded: one dependent load fewer on each
+  // step's chain of misses.
+  std::pair<NonzeroIndex, std::uint64_t> row_slots(RowIndex k) const noexcept {
+    if (const NonzeroIndex n = m_->uniform_row_nonzeros())
+      return {k * n, static_cast<std::uint64_t>(n)};
+    const NonzeroIndex first = m_->nz_begin(k);
+    return {first, static_cast<std::uint64_t>(m_->nz_end(k) - first)};
+  }
   struct FreeSlots {
     void operator()(Slot* p) const noexcept;
   };
@@ -114,11 +123,6 @@ class MdpSampler {
   // step on a big model touches one random slot, and 4 KB pages would add a TLB miss to it.
   std::unique_ptr<Slot[], FreeSlots> slots_;
   std::shared_ptr<const std::vector<std::int64_t>> action_offsets_;
-  // On a uniform model (every state has the same number of rows, every row the same number
-  // of nonzeros, as `random` has) the offsets a step needs are computed rather than loaded:
-  // two dependent loads fewer on each step's chain. 0 when the model is not uniform.
-  RowIndex row_stride_ = 0;
-  NonzeroIndex nz_stride_ = 0;
   std::vector<double> start_;
   std::vector<StateIndex> start_states_;
   AliasTable start_table_;

@@ -42,15 +42,4 @@ inline double row_dot_inside(const double* prob, const StateIndex* next, const d
   return acc;
 }
 
-/// `row_dot_inside` for a row of exactly `N` nonzeros, unrolled by the compiler.
-template <int N>
-inline double row_dot_fixed(const double* prob, const StateIndex* next, const double* x) noexcept {
-  double acc = 0.0;
-  for (int j = 0; j < N; ++j) {
-    __builtin_prefetch(x + next[j + kGatherPrefetch]);
-    acc += prob[j] * x[next[j]];
-  }
-  return acc;
-}
-
 }  // namespace mdp

@@ -46,7 +46,8 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
 namespace {
 
 // The Jacobi sweep's state loop; N > 0 for a model whose rows all have N nonzeros (the inner
-// product unrolled, the same sum in the same order), 0 for any model.
+// product's trip count a constant, so the compiler unrolls it; the same sum in the same
+// order), 0 for any model.
 template <int N>
 std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>& out,
                            Policy& greedy, bool parallel) {
@@ -73,7 +74,7 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
     for (RowIndex k = b; k < e; ++k) {
       double d;
       if constexpr (N > 0)
-        d = inside ? row_dot_fixed<N>(prob + nz[k], next + nz[k], vin)
+        d = inside ? row_dot_inside(prob, next, vin, nz[k], nz[k] + N)
                    : row_dot(prob, next, vin, nz[k], nz[k] + N, last);
       else
         d = inside ? row_dot_inside(prob, next, vin, nz[k], nz[k + 1])
