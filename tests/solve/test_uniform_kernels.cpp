@@ -10,6 +10,7 @@
 
 #include "mdp/env/mdp_environment.hpp"
 #include "mdp/model/builder.hpp"
+#include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
 #include "mdp/solve/value_iteration.hpp"
 #include "support/random_mdp.hpp"
@@ -82,56 +83,133 @@ TEST_CASE("the Jacobi sweep gives the written-out backup's bits for every row le
           "[solve][uniform]") {
   // 2..16 use the unrolled kernels, 7 and 9 the general one; 40 states keep the last states
   // within the gather prefetch's distance of the model's end, so the clamped path runs too.
-  for (int n : {2, 3, 4, 5, 6, 7, 8, 9, 12, 16}) {
-    INFO("nonzeros per row: " << n);
-    const Mdp m = uniform_model(40, 3, n, static_cast<std::uint64_t>(n));
-    REQUIRE(m.uniform_row_nonzeros() == n);
-    std::vector<double> v(40);
-    mdptest::Rng rng(static_cast<std::uint64_t>(n) + 100);
-    for (double& x : v) x = 10.0 * (rng.uniform() - 0.5);
-    const std::vector<double> expected = backup_written_out(m, v);
-    for (const bool parallel : {false, true}) {
-      std::vector<double> out(v.size(), 0.0);
-      Policy greedy(v.size(), kNoRow);
-      bellman_sweep(m, v, out, greedy, parallel);
-      CHECK(out == expected);
+  // With the same number of actions everywhere the unrolled kernels compute the row offsets
+  // (uniform_rows); with 1..3 actions per state they load them.
+  for (const bool vary_actions : {false, true}) {
+    for (int n : {2, 3, 4, 5, 6, 7, 8, 9, 12, 16}) {
+      INFO("nonzeros per row: " << n << (vary_actions ? ", 1..3 actions" : ", 3 actions"));
+      mdptest::RandomMdpSpec spec;
+      spec.states = 40;
+      spec.max_actions = 3;
+      spec.vary_actions = vary_actions;
+      spec.successors = n;
+      spec.discount = 0.95;
+      spec.seed = static_cast<std::uint64_t>(n) + (vary_actions ? 50 : 0);
+      const Mdp m = mdptest::random_mdp(spec);
+      REQUIRE(m.uniform_row_nonzeros() == n);
+      REQUIRE((m.uniform_rows() == 3) == !vary_actions);
+      std::vector<double> v(40);
+      mdptest::Rng rng(static_cast<std::uint64_t>(n) + 100);
+      for (double& x : v) x = 10.0 * (rng.uniform() - 0.5);
+      const std::vector<double> expected = backup_written_out(m, v);
+      // The greedy row: the first row of the state attaining the written-out maximum.
+      Policy expected_greedy(v.size(), kNoRow);
+      for (StateIndex s = 0; s < m.num_states(); ++s)
+        for (RowIndex k = m.row_begin(s); k < m.row_end(s) && expected_greedy[s] == kNoRow; ++k) {
+          double sum = 0.0;
+          for (NonzeroIndex j = m.nz_begin(k); j < m.nz_end(k); ++j)
+            sum += m.probabilities()[j] * v[m.next_states()[j]];
+          if (m.expected_rewards()[k] + m.discount() * sum == expected[s]) expected_greedy[s] = k;
+        }
+      for (const bool parallel : {false, true}) {
+        std::vector<double> out(v.size(), 0.0);
+        Policy greedy(v.size(), kNoRow);
+        const std::int64_t changes = bellman_sweep(m, v, out, greedy, parallel);
+        CHECK(out == expected);
+        CHECK(greedy == expected_greedy);
+        CHECK(changes == 40);
+      }
     }
+  }
+}
+
+TEST_CASE("the Gauss-Seidel sweep gives the written-out in-place backup's bits",
+          "[solve][uniform]") {
+  // Uniform rows and nonzeros (offsets computed), uniform nonzeros only (1..3 actions), a
+  // terminal state (rows loaded), and a row length without an unrolled kernel (7).
+  struct Case {
+    bool vary_actions;
+    int terminals, successors;
+  };
+  for (const Case c : {Case{false, 0, 8}, Case{true, 0, 8}, Case{false, 1, 4}, Case{false, 0, 7}}) {
+    INFO("vary actions " << c.vary_actions << ", terminals " << c.terminals << ", nonzeros "
+                         << c.successors);
+    mdptest::RandomMdpSpec spec;
+    spec.states = 40;
+    spec.max_actions = 3;
+    spec.vary_actions = c.vary_actions;
+    spec.terminals = c.terminals;
+    spec.successors = c.successors;
+    spec.discount = 0.9;
+    spec.seed = 7;
+    const Mdp m = mdptest::random_mdp(spec);
+    std::vector<double> v(40);
+    mdptest::Rng rng(3);
+    for (double& x : v) x = 10.0 * (rng.uniform() - 0.5);
+    // Written out: each state's backup reads the values already updated this sweep.
+    std::vector<double> expected = v;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (StateIndex s = 0; s < m.num_states(); ++s) {
+      double best = 0.0;
+      if (!m.is_terminal(s)) {
+        best = -std::numeric_limits<double>::infinity();
+        for (RowIndex k = m.row_begin(s); k < m.row_end(s); ++k) {
+          double sum = 0.0;
+          for (NonzeroIndex j = m.nz_begin(k); j < m.nz_end(k); ++j)
+            sum += m.probabilities()[j] * expected[m.next_states()[j]];
+          best = std::max(best, m.expected_rewards()[k] + m.discount() * sum);
+        }
+      }
+      lo = std::min(lo, best - expected[s]);
+      hi = std::max(hi, best - expected[s]);
+      expected[s] = best;
+    }
+    Policy greedy(v.size(), kNoRow);
+    double min_change = 0.0, max_change = 0.0;
+    gauss_seidel_sweep(m, v, greedy, min_change, max_change);
+    CHECK(v == expected);
+    CHECK(min_change == lo);
+    CHECK(max_change == hi);
   }
 }
 
 TEST_CASE("iterative evaluation through the compact copy of the policy's rows gives the same bits",
           "[solve][uniform]") {
   // 4 actions: the policy's rows are a quarter of the model's, so the automatic layout copies
-  // them; `unblocked` reads them from the model as before.
-  const Mdp m = uniform_model(500, 4, 6, 11);
-  Policy pi(static_cast<std::size_t>(m.num_states()), kNoRow);
-  for (StateIndex s = 0; s < m.num_states(); ++s) pi[s] = m.row_begin(s) + s % 4;
-  StochasticPolicy mixed(static_cast<std::size_t>(m.num_rows()), 0.0);
-  for (StateIndex s = 0; s < m.num_states(); ++s) {
-    mixed[m.row_begin(s)] = 0.75;  // two of four rows: half the model's nonzeros
-    mixed[m.row_begin(s) + 2] = 0.25;
-  }
-  for (const bool stochastic : {false, true}) {
-    INFO("stochastic: " << stochastic);
-    EvaluationOptions eo;
-    eo.method = EvaluationMethod::iterative;
-    eo.sweep.layout = SweepLayout::unblocked;
-    const Evaluation plain =
-        stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
-    eo.sweep.layout = SweepLayout::automatic;
-    const Evaluation compact =
-        stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
-    CHECK(compact.value == plain.value);
-    CHECK(compact.iterations == plain.iterations);
-    CHECK(compact.error_bound == plain.error_bound);
-    CHECK(compact.error_bound <= 1e-10);
-    // And against the direct solve, within the two certified bounds.
-    eo.method = EvaluationMethod::direct;
-    const Evaluation direct =
-        stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
-    for (StateIndex s = 0; s < m.num_states(); ++s)
-      CHECK(std::abs(compact.value[s] - direct.value[s]) <=
-            compact.error_bound + direct.error_bound);
+  // them; `unblocked` reads them from the model as before. Rows of 3 and 8 nonzeros take the
+  // unrolled products over the copy, 6 the general one.
+  for (const int n : {3, 6, 8}) {
+    INFO("nonzeros per row: " << n);
+    const Mdp m = uniform_model(500, 4, n, 11);
+    Policy pi(static_cast<std::size_t>(m.num_states()), kNoRow);
+    for (StateIndex s = 0; s < m.num_states(); ++s) pi[s] = m.row_begin(s) + s % 4;
+    StochasticPolicy mixed(static_cast<std::size_t>(m.num_rows()), 0.0);
+    for (StateIndex s = 0; s < m.num_states(); ++s) {
+      mixed[m.row_begin(s)] = 0.75;  // two of four rows: half the model's nonzeros
+      mixed[m.row_begin(s) + 2] = 0.25;
+    }
+    for (const bool stochastic : {false, true}) {
+      INFO("stochastic: " << stochastic);
+      EvaluationOptions eo;
+      eo.method = EvaluationMethod::iterative;
+      eo.sweep.layout = SweepLayout::unblocked;
+      const Evaluation plain =
+          stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
+      eo.sweep.layout = SweepLayout::automatic;
+      const Evaluation compact =
+          stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
+      CHECK(compact.value == plain.value);
+      CHECK(compact.iterations == plain.iterations);
+      CHECK(compact.error_bound == plain.error_bound);
+      CHECK(compact.error_bound <= 1e-10);
+      // And against the direct solve, within the two certified bounds.
+      eo.method = EvaluationMethod::direct;
+      const Evaluation direct =
+          stochastic ? evaluate_policy(m, mixed, eo) : evaluate_policy(m, pi, eo);
+      for (StateIndex s = 0; s < m.num_states(); ++s)
+        CHECK(std::abs(compact.value[s] - direct.value[s]) <=
+              compact.error_bound + direct.error_bound);
+    }
   }
 }
 

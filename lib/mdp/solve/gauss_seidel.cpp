@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/bounds.hpp"
@@ -22,10 +23,18 @@ std::string sci(double x) {
 }
 }  // namespace
 
-std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& greedy,
-                                double& min_change, double& max_change) {
+namespace {
+
+// The Gauss-Seidel state loop. N > 0 for a model whose rows all have N nonzeros (the inner
+// product's trip count a constant, so the compiler unrolls it), A > 0 when every state also has
+// A rows (uniform_rows): the row and nonzero offsets are then computed, not loaded. Every
+// instance adds the same terms in the same order.
+template <int N>
+std::int64_t gauss_seidel_states(const Mdp& m, std::vector<double>& v, Policy& greedy,
+                                 double& min_change, double& max_change) {
   const StateIndex S = m.num_states();
   const double gamma = m.discount();
+  const RowIndex A = N > 0 ? m.uniform_rows() : 0;
   const RowIndex* rows = m.state_rows().data();
   const NonzeroIndex* nz = m.row_nonzeros().data();
   const StateIndex* next = m.next_states().data();
@@ -36,7 +45,8 @@ std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& gr
   std::int64_t changes = 0;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (StateIndex s = 0; s < S; ++s) {
-    const RowIndex b = rows[s], e = rows[s + 1];
+    const RowIndex b = A > 0 ? static_cast<RowIndex>(s) * A : rows[s];
+    const RowIndex e = A > 0 ? b + A : rows[s + 1];
     if (b == e) {
       lo = std::min(lo, -val[s]);
       hi = std::max(hi, -val[s]);
@@ -46,7 +56,9 @@ std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& gr
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     for (RowIndex k = b; k < e; ++k) {
-      const double q = r[k] + gamma * row_dot(prob, next, val, nz[k], nz[k + 1], last);
+      const NonzeroIndex j = N > 0 ? static_cast<NonzeroIndex>(k) * N : nz[k];
+      const NonzeroIndex j_end = N > 0 ? j + N : nz[k + 1];
+      const double q = r[k] + gamma * row_dot(prob, next, val, j, j_end, last);
       if (q > best) {
         best = q;
         best_row = k;
@@ -64,6 +76,27 @@ std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& gr
   min_change = lo;
   max_change = hi;
   return changes;
+}
+
+template <int... Ns>
+std::int64_t gauss_seidel_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m,
+                                   std::vector<double>& v, Policy& greedy, double& min_change,
+                                   double& max_change) {
+  const NonzeroIndex n = m.uniform_row_nonzeros();
+  std::int64_t changes = 0;
+  const bool unrolled =
+      ((n == Ns &&
+        (changes = gauss_seidel_states<Ns>(m, v, greedy, min_change, max_change), true)) ||
+       ...);
+  return unrolled ? changes : gauss_seidel_states<0>(m, v, greedy, min_change, max_change);
+}
+
+}  // namespace
+
+std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& greedy,
+                                double& min_change, double& max_change) {
+  return gauss_seidel_dispatch(std::integer_sequence<int, 2, 3, 4, 5, 6, 8, 12, 16>{}, m, v, greedy,
+                               min_change, max_change);
 }
 
 Solution gauss_seidel(const Mdp& m, const SolveOptions& options,

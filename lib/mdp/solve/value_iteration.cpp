@@ -94,14 +94,60 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   return changes;
 }
 
-// The unrolled kernel for the model's row length when there is one (`Ns`), else the general.
+// The Jacobi state loop of a fully uniform model: every state has A rows (uniform_rows) and
+// every row N nonzeros, so state s's rows are s·A … s·A + A − 1 and row k's nonzeros start at
+// k·N. The offsets are computed instead of loaded: the two offset arrays (40 MB of the 480 MB a
+// sweep of random 10⁶ × 4 × 8 streams) leave the stream. The same sums in the same order as
+// jacobi_states.
+template <int N>
+std::int64_t jacobi_uniform(const Mdp& m, const double* vin, std::vector<double>& out,
+                            Policy& greedy, bool parallel) {
+  const StateIndex S = m.num_states();
+  const RowIndex A = m.uniform_rows();
+  const double gamma = m.discount();
+  const StateIndex* next = m.next_states().data();
+  const double* prob = m.probabilities().data();
+  const double* r = m.expected_rewards().data();
+  const NonzeroIndex last = m.num_nonzeros() - 1;
+  std::int64_t changes = 0;
+#pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel)
+  for (StateIndex s = 0; s < S; ++s) {
+    const RowIndex b = static_cast<RowIndex>(s) * A, e = b + A;
+    double best = -std::numeric_limits<double>::infinity();
+    RowIndex best_row = b;
+    const bool inside = static_cast<NonzeroIndex>(e) * N + kGatherPrefetch <= last + 1;
+    for (RowIndex k = b; k < e; ++k) {
+      const NonzeroIndex j = static_cast<NonzeroIndex>(k) * N;
+      const double d = inside ? row_dot_inside(prob, next, vin, j, j + N)
+                              : row_dot(prob, next, vin, j, j + N, last);
+      const double q = r[k] + gamma * d;
+      if (q > best) {
+        best = q;
+        best_row = k;
+      }
+    }
+    out[s] = best;
+    if (greedy[s] != best_row) {
+      greedy[s] = best_row;
+      ++changes;
+    }
+  }
+  return changes;
+}
+
+// The unrolled kernel for the model's row length when there is one (`Ns`), with computed
+// offsets when the rows per state are uniform too; else the general.
 template <int... Ns>
 std::int64_t jacobi_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m, const double* vin,
                              std::vector<double>& out, Policy& greedy, bool parallel) {
   const NonzeroIndex n = m.uniform_row_nonzeros();
+  const bool uniform = m.uniform_rows() > 0;
   std::int64_t changes = 0;
   const bool unrolled =
-      ((n == Ns && (changes = jacobi_states<Ns>(m, vin, out, greedy, parallel), true)) || ...);
+      ((n == Ns && (changes = uniform ? jacobi_uniform<Ns>(m, vin, out, greedy, parallel)
+                                      : jacobi_states<Ns>(m, vin, out, greedy, parallel),
+                    true)) ||
+       ...);
   return unrolled ? changes : jacobi_states<0>(m, vin, out, greedy, parallel);
 }
 
