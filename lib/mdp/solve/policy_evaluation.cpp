@@ -11,6 +11,7 @@
 #include "mdp/model/error.hpp"
 #include "mdp/solve/blocked_apply.hpp"
 #include "mdp/solve/parallel.hpp"
+#include "mdp/solve/row_dot.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
@@ -126,6 +127,7 @@ struct CompactRows {
   std::vector<std::size_t> row_nz;  // per entry i of the system's rows(): its first nonzero here
   std::vector<StateIndex> next;
   std::vector<double> prob;
+  int row_length = 0;  // n > 0 when every row has n nonzeros (row i's start at i·n), else 0
 };
 
 // Whether iterative evaluation copies the policy's rows out of the model (`CompactRows`): with
@@ -149,6 +151,10 @@ CompactRows compact_rows(const PolicySystem& sys) {
   for (std::size_t i = 0; i < rows.size(); ++i)
     c.row_nz[i + 1] =
         c.row_nz[i] + static_cast<std::size_t>(m.nz_end(rows[i]) - m.nz_begin(rows[i]));
+  const std::size_t n0 = rows.empty() ? 0 : c.row_nz[1];
+  bool uniform = n0 > 0 && n0 <= 16;
+  for (std::size_t i = 0; uniform && i <= rows.size(); ++i) uniform = c.row_nz[i] == i * n0;
+  c.row_length = uniform ? static_cast<int>(n0) : 0;
   c.next.resize(c.row_nz.back());
   c.prob.resize(c.row_nz.back());
   const auto next = m.next_states();
@@ -193,7 +199,30 @@ class PolicyProduct {
   }
 
  private:
-  // PolicySystem::multiply's loop over the compact copy.
+  // PolicySystem::multiply's loop over the compact copy, unrolled for the row lengths of the
+  // common models (the same terms in the same order: each row summed from zero, left to right).
+  void multiply_compact(const double* x, double* y) const {
+    switch (compact_->row_length) {
+      case 2:
+        return multiply_compact<2>(x, y);
+      case 3:
+        return multiply_compact<3>(x, y);
+      case 4:
+        return multiply_compact<4>(x, y);
+      case 8:
+        return multiply_compact<8>(x, y);
+      case 12:
+        return multiply_compact<12>(x, y);
+      case 16:
+        return multiply_compact<16>(x, y);
+      default:
+        return multiply_compact<0>(x, y);
+    }
+  }
+
+  // N > 0: every row has N nonzeros, row i's at i·N (no offsets loaded). The gathers x[next[j]]
+  // are prefetched kGatherPrefetch nonzeros ahead, clamped to the copy's end.
+  template <int N>
   void multiply_compact(const double* x, double* y) const {
     const CompactRows& c = *compact_;
     const double g = sys_.discount();
@@ -201,6 +230,7 @@ class PolicyProduct {
     const std::size_t* row_nz = c.row_nz.data();
     const StateIndex* next = c.next.data();
     const double* prob = c.prob.data();
+    const auto last = static_cast<NonzeroIndex>(c.prob.size()) - 1;
     const StateIndex S = sys_.size();
 #pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(sys_.nonzeros()) >= \
                                               kParallelWork)
@@ -208,9 +238,9 @@ class PolicyProduct {
       const auto [b, e] = sys_.state_range(s);
       double acc = 0.0;
       for (std::size_t i = b; i < e; ++i) {
-        double row = 0.0;
-        for (std::size_t j = row_nz[i]; j < row_nz[i + 1]; ++j) row += prob[j] * x[next[j]];
-        acc += w[i] * row;
+        const auto j0 = static_cast<NonzeroIndex>(N > 0 ? i * N : row_nz[i]);
+        const auto j1 = static_cast<NonzeroIndex>(N > 0 ? (i + 1) * N : row_nz[i + 1]);
+        acc += w[i] * row_dot(prob, next, x, j0, j1, last);
       }
       y[s] = x[s] - g * acc;
     }
