@@ -64,13 +64,16 @@ if(MDPLAB_HAVE_PETSC)
   add_subdirectory(distributed)
 endif()
 
+# COST (here and on the browser and package tests below): `ctest -j` starts the costliest tests
+# first. A fresh clone has no timing history, so without it these long tests, registered last,
+# would start last and leave one core idle at the end of the suite.
 # The Python module (apps/python): one ctest runs the unittest discovery of tests/python/ with
 # the build tree's package on PYTHONPATH; the learner tests run the real mdplab binary.
 if(TARGET mdplab_python)
   add_test(NAME "python: unittest discover tests/python"
            COMMAND ${MDPLAB_PYTHON_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python
                    -p "test_*.py")
-  set_tests_properties("python: unittest discover tests/python" PROPERTIES TIMEOUT 300
+  set_tests_properties("python: unittest discover tests/python" PROPERTIES TIMEOUT 300 COST 10
     ENVIRONMENT "PYTHONPATH=${MDPLAB_PYTHON_DIR};MDPLAB_EXE=$<TARGET_FILE:mdplab_app>;MDPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
@@ -83,6 +86,8 @@ if(NOT MDPLAB_SANITIZE)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DGENERATOR=${CMAKE_GENERATOR}
                    -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=$<CONFIG>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
+  set_tests_properties("package: find_package(mdplab) from an install, built and run"
+                       PROPERTIES COST 10)
 endif()
 
 # The walkthrough pages in a real headless browser (Debian's chromium, chromium-driver and
@@ -95,7 +100,7 @@ if(NOT MDPLAB_SANITIZE)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_walkthrough_pages.py
                    $<TARGET_FILE:mdplab_app> ${CMAKE_CURRENT_BINARY_DIR}/browser)
   set_tests_properties("browser: walkthrough pages step through in headless Chromium"
-                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser COST 30)
 endif()
 
 # mdplab play reads moves from stdin: a scripted game (an invalid word, then every cell in
