@@ -306,6 +306,7 @@ void bind_vector_learning(py::module_& m) {
             d["mean_return"] = g.mean_return;
             d["ci95"] = g.ci95;
             d["mean_length"] = g.mean_length;
+            d["terminated_rate"] = g.terminated_rate;
             d["success_rate"] = g.success_rate;
             return d;
           },

@@ -59,6 +59,12 @@ TEST_CASE("mdplab learn --algo sarsa-linear on mountain car", "[cli][learn][vect
   CHECK(run0["evaluations"][1]["episodes"] == 3);
   CHECK(run0["evaluations"][1]["ci95"].is_number());
   CHECK(j["final_greedy"]["runs"] == 3);
+  // On mountain car a success is reaching the flag: the two rates are the same number.
+  CHECK(j["termination"] == "goal");
+  for (const auto& run : j["per_run"])
+    for (const auto& e : run["evaluations"])
+      CHECK(e["success_rate"].get<double>() == e["terminated_rate"].get<double>());
+  CHECK(j["final_greedy"]["success_rate"]["mean"] == j["final_greedy"]["terminated_rate"]["mean"]);
   // The same document for two threads (bar the timings).
   auto strip = [](nlohmann::json d) {
     d.erase("seconds");
@@ -97,6 +103,28 @@ TEST_CASE("mdplab learn refuses what an approximate learner does not read",
                   "--episodes", "3", "--runs", "1", "--eval-episodes", "1"});
   CHECK(ok.exit_code == 0);
   CHECK(ok.out.find("lambda=0.8") != std::string::npos);
+}
+
+TEST_CASE("mdplab learn on cart-pole counts an episode that lasted as the success",
+          "[cli][learn][vector]") {
+  const auto r =
+      run_mdplab({"learn", "--problem", "cartpole", "--algo", "sarsa-linear", "--episodes", "20",
+                  "--runs", "2", "--eval-every", "10", "--eval-episodes", "4", "--format", "json"});
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  // Termination is the pole falling: success and termination are complementary.
+  CHECK(j["termination"] == "failure");
+  int evaluations = 0;
+  for (const auto& run : j["per_run"])
+    for (const auto& e : run["evaluations"]) {
+      CHECK(e["success_rate"].get<double>() + e["terminated_rate"].get<double>() == 1.0);
+      ++evaluations;
+    }
+  CHECK(evaluations == 4);
+  const auto text = run_mdplab({"learn", "--problem", "cartpole", "--algo", "sarsa-linear",
+                                "--episodes", "20", "--runs", "2"});
+  REQUIRE(text.exit_code == 0);
+  CHECK(text.out.find("lasted to the step limit without failing") != std::string::npos);
 }
 
 TEST_CASE("Ctrl-C stops an approximate learner with a partial result and exit 130",

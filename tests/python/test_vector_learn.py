@@ -155,6 +155,9 @@ class StepByStep(unittest.TestCase):
         g = learner.evaluate(evals, mdplab.Rng(seed, 2**63))
         self.assertEqual(g["mean_return"], final["mean_return"])
         self.assertEqual(g["mean_length"], final["mean_length"])
+        # Cart-pole's termination is the pole falling: the episodes that lasted are the successes.
+        self.assertEqual(g["terminated_rate"], final["terminated_rate"])
+        self.assertAlmostEqual(g["success_rate"], 1.0 - g["terminated_rate"], places=12)
         q = learner.action_values(probe)
         self.assertEqual(learner.greedy_action(probe), int(np.argmax(q)))
 

@@ -550,5 +550,7 @@ class VectorLearner:
     def evaluate(self, episodes: int = 10, rng: Optional[Rng] = None) -> dict:
         """Flies the greedy policy for ``episodes`` episodes on a copy of the task (GIL
         released), drawing from ``rng`` (default: a fresh ``Rng(0)``): a dict with episodes,
-        mean_return, ci95, mean_length and success_rate (fraction that terminated)."""
+        mean_return, ci95, mean_length, terminated_rate (fraction that terminated) and
+        success_rate (by the task: reached the goal on mountain car, lasted without failing on
+        cart-pole and the balance; NaN where the task has no such notion)."""
         return self.core.evaluate(int(episodes), rng if rng is not None else Rng(0))

@@ -24,6 +24,14 @@ struct VectorStepResult {
   bool truncated = false;   ///< the episode hit `max_episode_steps()` without terminating
 };
 
+/// What it means for a task's episode to end by termination, for the reports' success rate.
+enum class TerminationMeaning {
+  goal,     ///< the task is to reach a terminal state (mountain car's flag): success = terminated
+  failure,  ///< termination is a failure and the task is to last (cart-pole's pole down, the
+            ///< pendulum's balance lost): success = lasted until the step limit
+  neutral,  ///< neither, or not known (a tabular model behind a vector adapter): no success rate
+};
+
 /// A task with observations in ℝⁿ (n = `observation_size()`) and the same actions
 /// `0 .. num_actions()-1` in every non-terminal observation (Gymnasium's `Box` observation
 /// space and `Discrete` action space).
@@ -71,6 +79,12 @@ class VectorEnvironment {
   virtual std::int64_t max_episode_steps() const noexcept = 0;
   /// Sets the episode step limit (0 = no limit).
   virtual void set_max_episode_steps(std::int64_t limit) = 0;
+
+  /// What an episode's termination means (`TerminationMeaning`); reports derive a success rate
+  /// from it. Defaults to `neutral`.
+  virtual TerminationMeaning termination_meaning() const noexcept {
+    return TerminationMeaning::neutral;
+  }
 
   /// An independent copy for another run: same task, fresh state.
   virtual std::unique_ptr<VectorEnvironment> clone() const = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <thread>
 
 #include "mdp/experiment/metrics.hpp"
@@ -44,7 +45,7 @@ GreedyEvaluation evaluate_greedy(const VectorLearner& learner, VectorEnvironment
   GreedyEvaluation g;
   g.episodes = episodes;
   std::vector<double> returns, lengths;
-  int successes = 0;
+  int terminations = 0;
   std::vector<double> q(static_cast<std::size_t>(learner.num_actions()));
   for (int k = 0; k < episodes; ++k) {
     std::span<const double> s = env.reset(rng);
@@ -57,7 +58,7 @@ GreedyEvaluation evaluate_greedy(const VectorLearner& learner, VectorEnvironment
       total += r.reward;
       ++len;
       s = env.observation();
-      if (r.terminated) ++successes;
+      if (r.terminated) ++terminations;
       if (r.terminated || r.truncated || (max_steps > 0 && len >= max_steps)) break;
     }
     returns.push_back(total);
@@ -68,7 +69,18 @@ GreedyEvaluation evaluate_greedy(const VectorLearner& learner, VectorEnvironment
     g.mean_return = sr.mean;
     g.ci95 = sr.ci95;
     g.mean_length = sl.mean;
-    g.success_rate = static_cast<double>(successes) / episodes;
+    g.terminated_rate = static_cast<double>(terminations) / episodes;
+    switch (env.termination_meaning()) {
+      case TerminationMeaning::goal:
+        g.success_rate = g.terminated_rate;
+        break;
+      case TerminationMeaning::failure:
+        g.success_rate = static_cast<double>(episodes - terminations) / episodes;
+        break;
+      case TerminationMeaning::neutral:
+        g.success_rate = std::numeric_limits<double>::quiet_NaN();
+        break;
+    }
   }
   return g;
 }

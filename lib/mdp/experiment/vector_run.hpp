@@ -36,13 +36,17 @@ VectorEpisodeStats run_vector_episode(VectorLearner& learner, VectorEnvironment&
 
 /// The greedy policy's performance over some evaluation episodes.
 struct GreedyEvaluation {
-  std::int64_t episode = 0;   ///< training episodes completed when it was taken
-  std::int64_t steps = 0;     ///< training steps taken by then
-  int episodes = 0;           ///< evaluation episodes
-  double mean_return = 0.0;   ///< mean undiscounted return
-  double ci95 = 0.0;          ///< half-width of its 95% Student-t interval
-  double mean_length = 0.0;   ///< mean episode length
-  double success_rate = 0.0;  ///< fraction of episodes that ended by termination
+  std::int64_t episode = 0;      ///< training episodes completed when it was taken
+  std::int64_t steps = 0;        ///< training steps taken by then
+  int episodes = 0;              ///< evaluation episodes
+  double mean_return = 0.0;      ///< mean undiscounted return
+  double ci95 = 0.0;             ///< half-width of its 95% Student-t interval
+  double mean_length = 0.0;      ///< mean episode length
+  double terminated_rate = 0.0;  ///< fraction of episodes that ended by termination
+  /// Fraction of successful episodes, by the task's `termination_meaning()`: those that
+  /// terminated (`goal`), those that lasted until the step limit or the caller's `max_steps`
+  /// (`failure`); NaN for a `neutral` task.
+  double success_rate = 0.0;
 };
 
 /// Flies `learner`'s greedy policy (ties to the lowest action) for `episodes` episodes on

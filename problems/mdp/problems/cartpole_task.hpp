@@ -40,6 +40,10 @@ class CartPoleTask final : public VectorEnvironment {
   std::span<const double> observation() const noexcept override { return obs_; }
 
   std::int64_t max_episode_steps() const noexcept override { return limit_; }
+  /// The pole falling (or the cart leaving the track) ends the episode: a failure.
+  TerminationMeaning termination_meaning() const noexcept override {
+    return TerminationMeaning::failure;
+  }
   void set_max_episode_steps(std::int64_t limit) override;
 
   std::unique_ptr<VectorEnvironment> clone() const override;

@@ -61,6 +61,10 @@ class MountainCarTask final : public VectorEnvironment {
   std::span<const double> observation() const noexcept override { return obs_; }
 
   std::int64_t max_episode_steps() const noexcept override { return limit_; }
+  /// Reaching the flag ends the episode: the goal.
+  TerminationMeaning termination_meaning() const noexcept override {
+    return TerminationMeaning::goal;
+  }
   void set_max_episode_steps(std::int64_t limit) override;
 
   std::unique_ptr<VectorEnvironment> clone() const override;

@@ -41,6 +41,10 @@ class PendulumVectorTask final : public VectorEnvironment {
   std::span<const double> observation() const noexcept override { return obs_; }
 
   std::int64_t max_episode_steps() const noexcept override { return limit_; }
+  /// Balance: losing it ends the episode, a failure. Swing-up never terminates: neutral.
+  TerminationMeaning termination_meaning() const noexcept override {
+    return task().fail_state() >= 0 ? TerminationMeaning::failure : TerminationMeaning::neutral;
+  }
   void set_max_episode_steps(std::int64_t limit) override;
 
   std::unique_ptr<VectorEnvironment> clone() const override;

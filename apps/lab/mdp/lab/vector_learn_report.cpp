@@ -1,6 +1,8 @@
 #include "mdp/lab/vector_learn_report.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "mdp/lab/format.hpp"
 #include "mdp/lab/json_number.hpp"
@@ -8,20 +10,53 @@
 namespace mdp::lab {
 
 FinalGreedy final_greedy(const VectorRunResult& result) {
-  std::vector<double> ret, len, succ;
+  std::vector<double> ret, len, term, succ;
   for (const auto& r : result.runs)
     if (r.started && !r.evaluations.empty()) {
       ret.push_back(r.evaluations.back().mean_return);
       len.push_back(r.evaluations.back().mean_length);
-      succ.push_back(r.evaluations.back().success_rate);
+      term.push_back(r.evaluations.back().terminated_rate);
+      if (std::isfinite(r.evaluations.back().success_rate))
+        succ.push_back(r.evaluations.back().success_rate);
     }
   FinalGreedy f;
   f.runs = static_cast<int>(ret.size());
   f.mean_return = mdp::summarize(ret);
   f.mean_length = mdp::summarize(len);
+  f.terminated_rate = mdp::summarize(term);
   f.success_rate = mdp::summarize(succ);
+  if (succ.empty()) f.success_rate.mean = std::numeric_limits<double>::quiet_NaN();
   return f;
 }
+
+namespace {
+
+const char* termination_name(TerminationMeaning t) {
+  switch (t) {
+    case TerminationMeaning::goal:
+      return "goal";
+    case TerminationMeaning::failure:
+      return "failure";
+    case TerminationMeaning::neutral:
+      break;
+  }
+  return "neutral";
+}
+
+// What a success is on the task, for the text report; empty for a neutral task.
+std::string success_meaning(const VectorEnvironment& env) {
+  switch (env.termination_meaning()) {
+    case TerminationMeaning::goal:
+      return "reached the goal";
+    case TerminationMeaning::failure:
+      return "lasted to the step limit without failing";
+    case TerminationMeaning::neutral:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
 
 namespace {
 
@@ -71,11 +106,15 @@ std::string vector_learn_text(const VectorLearnReport& r) {
   for (const auto& run : res.runs)
     steps += run.steps, eval_steps += run.evaluation_steps, updates += run.updates;
   if (!res.runs.empty() && res.runs[0].evaluations.size() > 1) {
+    const bool has_success = !success_meaning(*r.env).empty();
     std::vector<std::vector<std::string>> rows{
-        {"after episode", "steps", "greedy return", "±95%", "length", "success"}};
-    for (const auto& g : res.runs[0].evaluations)
+        {"after episode", "steps", "greedy return", "±95%", "length", "terminated"}};
+    if (has_success) rows[0].push_back("success");
+    for (const auto& g : res.runs[0].evaluations) {
       rows.push_back({std::to_string(g.episode), thousands(g.steps), num(g.mean_return, 5),
-                      num(g.ci95, 3), num(g.mean_length, 5), pct(g.success_rate)});
+                      num(g.ci95, 3), num(g.mean_length, 5), pct(g.terminated_rate)});
+      if (has_success) rows.back().push_back(pct(g.success_rate));
+    }
     out += "greedy evaluations of run 0 (" + std::to_string(r.eval_episodes) +
            " episodes each, true dynamics):\n" + table(rows) + "\n";
   }
@@ -88,7 +127,9 @@ std::string vector_learn_text(const VectorLearnReport& r) {
         "  mean return  " + num(f.mean_return.mean, 6) + " ± " + num(f.mean_return.ci95, 3) + "\n";
     out +=
         "  mean length  " + num(f.mean_length.mean, 6) + " ± " + num(f.mean_length.ci95, 3) + "\n";
-    out += "  terminated   " + pct(f.success_rate.mean) + " of evaluation episodes\n";
+    out += "  terminated   " + pct(f.terminated_rate.mean) + " of evaluation episodes\n";
+    if (const std::string what = success_meaning(*r.env); !what.empty())
+      out += "  success      " + pct(f.success_rate.mean) + " (" + what + ")\n";
   }
   // The learner's own report (a fit error, its data), mean over the runs that have one.
   if (!res.runs.empty() && !res.runs[0].diagnostics.empty()) {
@@ -127,6 +168,7 @@ nlohmann::json vector_learn_json(const VectorLearnReport& r) {
                        {"mean_return", finite_or_null(g.mean_return)},
                        {"ci95", finite_or_null(g.ci95)},
                        {"mean_length", finite_or_null(g.mean_length)},
+                       {"terminated_rate", finite_or_null(g.terminated_rate)},
                        {"success_rate", finite_or_null(g.success_rate)}});
     json diagnostics = json::object();
     for (const auto& d : run.diagnostics) diagnostics[d.name] = finite_or_null(d.value);
@@ -153,6 +195,7 @@ nlohmann::json vector_learn_json(const VectorLearnReport& r) {
            {"source", r.info->source},
            {"problem", r.problem},
            {"task", r.env->name()},
+           {"termination", termination_name(r.env->termination_meaning())},
            {"settings", settings},
            {"features", r.features},
            {"seed", r.seed},
@@ -169,6 +212,7 @@ nlohmann::json vector_learn_json(const VectorLearnReport& r) {
             {{"runs", f.runs},
              {"mean_return", summary(f.mean_return)},
              {"mean_length", summary(f.mean_length)},
+             {"terminated_rate", summary(f.terminated_rate)},
              {"success_rate", summary(f.success_rate)}}},
            {"per_run", runs},
            {"notes", r.notes}};

@@ -33,12 +33,15 @@ struct VectorLearnReport {
 };
 
 /// Over the runs that were evaluated at the end: the final greedy mean return, mean length
-/// and success rate (each a mean over runs with a 95% interval).
+/// and the rates of termination and success (each a mean over runs with a 95% interval).
 struct FinalGreedy {
-  Summary mean_return;   ///< of the runs' last evaluation
-  Summary mean_length;   ///< of the runs' last evaluation
-  Summary success_rate;  ///< of the runs' last evaluation
-  int runs = 0;          ///< runs with an evaluation
+  Summary mean_return;      ///< of the runs' last evaluation
+  Summary mean_length;      ///< of the runs' last evaluation
+  Summary terminated_rate;  ///< of the runs' last evaluation
+  /// Of the runs' last evaluation, by the task's `termination_meaning()`; n = 0 and a NaN mean
+  /// for a neutral task.
+  Summary success_rate;
+  int runs = 0;  ///< runs with an evaluation
 };
 
 /// The final-evaluation summary of `result`.

@@ -51,6 +51,9 @@ class ShapedCartPole final : public VectorEnvironment {
   VectorStepResult step(int action, Rng& rng) override;
   std::span<const double> observation() const noexcept override { return task_->observation(); }
   std::int64_t max_episode_steps() const noexcept override { return task_->max_episode_steps(); }
+  TerminationMeaning termination_meaning() const noexcept override {
+    return task_->termination_meaning();
+  }
   void set_max_episode_steps(std::int64_t limit) override { task_->set_max_episode_steps(limit); }
   std::unique_ptr<VectorEnvironment> clone() const override;
 
