@@ -586,3 +586,23 @@ int main(int argc, char** argv) {
   // Every rank's verdict counts: mpiexec fails when any rank fails.
   return failed == 0 ? 0 : 1;
 }
+
+TEST_CASE("distributed: gathering to rank 0 in int-sized messages gives the same entries") {
+  // Rank r holds 2r + 1 entries (r·100 + i). With the limit lowered to 3 entries, the gathered
+  // total exceeds it on 2 and 3 ranks and the entries arrive in messages of at most 3, the path
+  // a value vector of more than 2³¹ states takes; the concatenation written out here is what
+  // both paths must give.
+  std::vector<double> mine;
+  for (int i = 0; i < 2 * world_rank + 1; ++i) mine.push_back(world_rank * 100.0 + i);
+  std::vector<double> expected;
+  for (int r = 0; r < world_size; ++r)
+    for (int i = 0; i < 2 * r + 1; ++i) expected.push_back(r * 100.0 + i);
+  for (const std::int64_t limit : {std::int64_t{3}, std::int64_t{1}, std::int64_t{1} << 31}) {
+    INFO("limit " << limit);
+    const std::vector<double> all = mdp::distributed::gather_values_to_root(mine, limit);
+    if (world_rank == 0)
+      CHECK(all == expected);
+    else
+      CHECK(all.empty());
+  }
+}

@@ -7,6 +7,7 @@
 #include <new>
 #include <string>
 
+#include "mdp/distributed/gather.hpp"
 #include "mdp/distributed/petsc_check.hpp"
 #include "mdp/model/error.hpp"
 
@@ -121,6 +122,11 @@ bool broadcast_flag(bool value) {
   int flag = value ? 1 : 0;
   MPI_Bcast(&flag, 1, MPI_INT, 0, PETSC_COMM_WORLD);
   return flag != 0;
+}
+
+std::vector<double> gather_values_to_root(const std::vector<double>& mine,
+                                          std::int64_t max_message) {
+  return detail::gather_to_root(mine, MPI_DOUBLE, max_message);
 }
 
 }  // namespace mdp::distributed

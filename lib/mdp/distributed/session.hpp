@@ -3,6 +3,7 @@
 /// The PETSc/MPI session of a distributed run, and the rule that keeps every rank in step when
 /// one of them fails.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -49,5 +50,12 @@ bool broadcast_flag(bool value);
 /// `MDPLAB_FAULT_ALLOC_RANK` holds this rank's number, the rank throws `std::bad_alloc` while
 /// allocating its block of the model.
 inline constexpr const char* kFaultAllocRankVariable = "MDPLAB_FAULT_ALLOC_RANK";
+
+/// Collective: each rank's `mine` gathered on rank 0 in rank order (the global order of states,
+/// since ranks own contiguous blocks); the other ranks get an empty vector. One `MPI_Gatherv`
+/// when the total fits MPI's int counts; past `max_message` entries in all (2³¹ − 1 by default;
+/// a test lowers it) each rank sends its entries in messages of at most that many.
+std::vector<double> gather_values_to_root(const std::vector<double>& mine,
+                                          std::int64_t max_message = 2147483647);
 
 }  // namespace mdp::distributed
