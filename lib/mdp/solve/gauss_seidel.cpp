@@ -25,16 +25,16 @@ std::string sci(double x) {
 
 namespace {
 
-// The Gauss-Seidel state loop. N > 0 for a model whose rows all have N nonzeros (the inner
-// product's trip count a constant, so the compiler unrolls it), A > 0 when every state also has
-// A rows (uniform_rows): the row and nonzero offsets are then computed, not loaded. Every
-// instance adds the same terms in the same order.
-template <int N>
+// The Gauss-Seidel state loop, with the offsets of jacobi_states (value_iteration.cpp): N > 0
+// for rows of N nonzeros (at k·N, the product unrolled), Uniform for A rows in every state (at
+// s·A). Every instance adds the same terms in the same order.
+template <int N, bool Uniform>
 std::int64_t gauss_seidel_states(const Mdp& m, std::vector<double>& v, Policy& greedy,
                                  double& min_change, double& max_change) {
+  static_assert(!Uniform || N > 0);
   const StateIndex S = m.num_states();
   const double gamma = m.discount();
-  const RowIndex A = N > 0 ? m.uniform_rows() : 0;
+  const RowIndex A = Uniform ? m.uniform_rows() : 0;
   const RowIndex* rows = m.state_rows().data();
   const NonzeroIndex* nz = m.row_nonzeros().data();
   const StateIndex* next = m.next_states().data();
@@ -45,9 +45,9 @@ std::int64_t gauss_seidel_states(const Mdp& m, std::vector<double>& v, Policy& g
   std::int64_t changes = 0;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (StateIndex s = 0; s < S; ++s) {
-    const RowIndex b = A > 0 ? static_cast<RowIndex>(s) * A : rows[s];
-    const RowIndex e = A > 0 ? b + A : rows[s + 1];
-    if (b == e) {
+    const RowIndex b = Uniform ? static_cast<RowIndex>(s) * A : rows[s];
+    const RowIndex e = Uniform ? b + A : rows[s + 1];
+    if (!Uniform && b == e) {
       lo = std::min(lo, -val[s]);
       hi = std::max(hi, -val[s]);
       val[s] = 0.0;
@@ -83,12 +83,15 @@ std::int64_t gauss_seidel_dispatch(std::integer_sequence<int, Ns...>, const Mdp&
                                    std::vector<double>& v, Policy& greedy, double& min_change,
                                    double& max_change) {
   const NonzeroIndex n = m.uniform_row_nonzeros();
+  const bool uniform = m.uniform_rows() > 0;
   std::int64_t changes = 0;
   const bool unrolled =
       ((n == Ns &&
-        (changes = gauss_seidel_states<Ns>(m, v, greedy, min_change, max_change), true)) ||
+        (changes = uniform ? gauss_seidel_states<Ns, true>(m, v, greedy, min_change, max_change)
+                           : gauss_seidel_states<Ns, false>(m, v, greedy, min_change, max_change),
+         true)) ||
        ...);
-  return unrolled ? changes : gauss_seidel_states<0>(m, v, greedy, min_change, max_change);
+  return unrolled ? changes : gauss_seidel_states<0, false>(m, v, greedy, min_change, max_change);
 }
 
 }  // namespace

@@ -45,13 +45,19 @@ std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vect
 
 namespace {
 
-// The Jacobi sweep's state loop; N > 0 for a model whose rows all have N nonzeros (the inner
-// product's trip count a constant, so the compiler unrolls it; the same sum in the same
-// order), 0 for any model.
-template <int N>
+// The Jacobi sweep's state loop. N > 0 for a model whose rows all have N nonzeros: row k's
+// nonzeros start at k·N (computed, not loaded) and the inner product's trip count is a
+// constant, so the compiler unrolls it. Uniform when every state also has the same number A of
+// rows (uniform_rows, so N > 0 and no terminal state): state s's rows are s·A … s·A + A − 1, not
+// loaded either. On random 10⁶ × 4 × 8 the two offset arrays are 40 MB of the 480 MB a sweep
+// streams, and a dependent load in front of every row's gathers. Every instance adds the same
+// terms in the same order.
+template <int N, bool Uniform>
 std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>& out,
                            Policy& greedy, bool parallel) {
+  static_assert(!Uniform || N > 0);
   const StateIndex S = m.num_states();
+  const RowIndex A = Uniform ? m.uniform_rows() : 0;
   const double gamma = m.discount();
   const RowIndex* rows = m.state_rows().data();
   const NonzeroIndex* nz = m.row_nonzeros().data();
@@ -59,26 +65,35 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
   const NonzeroIndex last = m.num_nonzeros() - 1;
+  const auto nz_begin = [nz](RowIndex k) {
+    if constexpr (N > 0)
+      return static_cast<NonzeroIndex>(k) * N;
+    else
+      return nz[k];
+  };
   std::int64_t changes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel)
   for (StateIndex s = 0; s < S; ++s) {
-    const RowIndex b = rows[s], e = rows[s + 1];
-    if (b == e) {
-      out[s] = 0.0;
-      continue;
+    RowIndex b, e;
+    if constexpr (Uniform) {
+      b = static_cast<RowIndex>(s) * A;
+      e = b + A;
+    } else {
+      b = rows[s];
+      e = rows[s + 1];
+      if (b == e) {
+        out[s] = 0.0;
+        continue;
+      }
     }
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     // Whether every prefetch of this state's rows stays inside the model (no clamp needed).
-    const bool inside = nz[e] + kGatherPrefetch <= last + 1;
+    const bool inside = nz_begin(e) + kGatherPrefetch <= last + 1;
     for (RowIndex k = b; k < e; ++k) {
-      double d;
-      if constexpr (N > 0)
-        d = inside ? row_dot_inside(prob, next, vin, nz[k], nz[k] + N)
-                   : row_dot(prob, next, vin, nz[k], nz[k] + N, last);
-      else
-        d = inside ? row_dot_inside(prob, next, vin, nz[k], nz[k + 1])
-                   : row_dot(prob, next, vin, nz[k], nz[k + 1], last);
+      const NonzeroIndex j = nz_begin(k), j_end = N > 0 ? j + N : nz[k + 1];
+      const double d = inside ? row_dot_inside(prob, next, vin, j, j_end)
+                              : row_dot(prob, next, vin, j, j_end, last);
       const double q = r[k] + gamma * d;
       if (q > best) {
         best = q;
@@ -94,48 +109,7 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   return changes;
 }
 
-// The Jacobi state loop of a fully uniform model: every state has A rows (uniform_rows) and
-// every row N nonzeros, so state s's rows are s·A … s·A + A − 1 and row k's nonzeros start at
-// k·N. The offsets are computed instead of loaded: the two offset arrays (40 MB of the 480 MB a
-// sweep of random 10⁶ × 4 × 8 streams) leave the stream. The same sums in the same order as
-// jacobi_states.
-template <int N>
-std::int64_t jacobi_uniform(const Mdp& m, const double* vin, std::vector<double>& out,
-                            Policy& greedy, bool parallel) {
-  const StateIndex S = m.num_states();
-  const RowIndex A = m.uniform_rows();
-  const double gamma = m.discount();
-  const StateIndex* next = m.next_states().data();
-  const double* prob = m.probabilities().data();
-  const double* r = m.expected_rewards().data();
-  const NonzeroIndex last = m.num_nonzeros() - 1;
-  std::int64_t changes = 0;
-#pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel)
-  for (StateIndex s = 0; s < S; ++s) {
-    const RowIndex b = static_cast<RowIndex>(s) * A, e = b + A;
-    double best = -std::numeric_limits<double>::infinity();
-    RowIndex best_row = b;
-    const bool inside = static_cast<NonzeroIndex>(e) * N + kGatherPrefetch <= last + 1;
-    for (RowIndex k = b; k < e; ++k) {
-      const NonzeroIndex j = static_cast<NonzeroIndex>(k) * N;
-      const double d = inside ? row_dot_inside(prob, next, vin, j, j + N)
-                              : row_dot(prob, next, vin, j, j + N, last);
-      const double q = r[k] + gamma * d;
-      if (q > best) {
-        best = q;
-        best_row = k;
-      }
-    }
-    out[s] = best;
-    if (greedy[s] != best_row) {
-      greedy[s] = best_row;
-      ++changes;
-    }
-  }
-  return changes;
-}
-
-// The unrolled kernel for the model's row length when there is one (`Ns`), with computed
+// The unrolled kernel for the model's row length when there is one (`Ns`), with computed row
 // offsets when the rows per state are uniform too; else the general.
 template <int... Ns>
 std::int64_t jacobi_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m, const double* vin,
@@ -144,11 +118,11 @@ std::int64_t jacobi_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m, co
   const bool uniform = m.uniform_rows() > 0;
   std::int64_t changes = 0;
   const bool unrolled =
-      ((n == Ns && (changes = uniform ? jacobi_uniform<Ns>(m, vin, out, greedy, parallel)
-                                      : jacobi_states<Ns>(m, vin, out, greedy, parallel),
+      ((n == Ns && (changes = uniform ? jacobi_states<Ns, true>(m, vin, out, greedy, parallel)
+                                      : jacobi_states<Ns, false>(m, vin, out, greedy, parallel),
                     true)) ||
        ...);
-  return unrolled ? changes : jacobi_states<0>(m, vin, out, greedy, parallel);
+  return unrolled ? changes : jacobi_states<0, false>(m, vin, out, greedy, parallel);
 }
 
 }  // namespace
