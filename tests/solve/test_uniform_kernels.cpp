@@ -176,9 +176,9 @@ TEST_CASE("the Gauss-Seidel sweep gives the written-out in-place backup's bits",
 TEST_CASE("iterative evaluation through the compact copy of the policy's rows gives the same bits",
           "[solve][uniform]") {
   // 4 actions: the policy's rows are a quarter of the model's, so the automatic layout copies
-  // them; `unblocked` reads them from the model as before. Rows of 3 and 8 nonzeros take the
-  // unrolled products over the copy, 6 the general one.
-  for (const int n : {3, 6, 8}) {
+  // them; `unblocked` reads them from the model as before. Rows of 3, 6 and 8 nonzeros take the
+  // unrolled products over the copy, 7 the general one.
+  for (const int n : {3, 6, 7, 8}) {
     INFO("nonzeros per row: " << n);
     const Mdp m = uniform_model(500, 4, n, 11);
     Policy pi(static_cast<std::size_t>(m.num_states()), kNoRow);

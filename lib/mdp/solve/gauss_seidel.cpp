@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <utility>
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/bounds.hpp"
@@ -78,28 +77,17 @@ std::int64_t gauss_seidel_states(const Mdp& m, std::vector<double>& v, Policy& g
   return changes;
 }
 
-template <int... Ns>
-std::int64_t gauss_seidel_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m,
-                                   std::vector<double>& v, Policy& greedy, double& min_change,
-                                   double& max_change) {
-  const NonzeroIndex n = m.uniform_row_nonzeros();
-  const bool uniform = m.uniform_rows() > 0;
-  std::int64_t changes = 0;
-  const bool unrolled =
-      ((n == Ns &&
-        (changes = uniform ? gauss_seidel_states<Ns, true>(m, v, greedy, min_change, max_change)
-                           : gauss_seidel_states<Ns, false>(m, v, greedy, min_change, max_change),
-         true)) ||
-       ...);
-  return unrolled ? changes : gauss_seidel_states<0, false>(m, v, greedy, min_change, max_change);
-}
-
 }  // namespace
 
 std::int64_t gauss_seidel_sweep(const Mdp& m, std::vector<double>& v, Policy& greedy,
                                 double& min_change, double& max_change) {
-  return gauss_seidel_dispatch(std::integer_sequence<int, 2, 3, 4, 5, 6, 8, 12, 16>{}, m, v, greedy,
-                               min_change, max_change);
+  const bool uniform = m.uniform_rows() > 0;
+  return with_row_length(m.uniform_row_nonzeros(), [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    if constexpr (N > 0)
+      if (uniform) return gauss_seidel_states<N, true>(m, v, greedy, min_change, max_change);
+    return gauss_seidel_states<N, false>(m, v, greedy, min_change, max_change);
+  });
 }
 
 Solution gauss_seidel(const Mdp& m, const SolveOptions& options,

@@ -127,7 +127,7 @@ struct CompactRows {
   std::vector<std::size_t> row_nz;  // per entry i of the system's rows(): its first nonzero here
   std::vector<StateIndex> next;
   std::vector<double> prob;
-  int row_length = 0;  // n > 0 when every row has n nonzeros (row i's start at i·n), else 0
+  NonzeroIndex row_length = 0;  // the model's uniform_row_nonzeros: row i's start at i·n
 };
 
 // Whether iterative evaluation copies the policy's rows out of the model (`CompactRows`): with
@@ -151,10 +151,7 @@ CompactRows compact_rows(const PolicySystem& sys) {
   for (std::size_t i = 0; i < rows.size(); ++i)
     c.row_nz[i + 1] =
         c.row_nz[i] + static_cast<std::size_t>(m.nz_end(rows[i]) - m.nz_begin(rows[i]));
-  const std::size_t n0 = rows.empty() ? 0 : c.row_nz[1];
-  bool uniform = n0 > 0 && n0 <= 16;
-  for (std::size_t i = 0; uniform && i <= rows.size(); ++i) uniform = c.row_nz[i] == i * n0;
-  c.row_length = uniform ? static_cast<int>(n0) : 0;
+  c.row_length = m.uniform_row_nonzeros();
   c.next.resize(c.row_nz.back());
   c.prob.resize(c.row_nz.back());
   const auto next = m.next_states();
@@ -199,25 +196,11 @@ class PolicyProduct {
   }
 
  private:
-  // PolicySystem::multiply's loop over the compact copy, unrolled for the row lengths of the
-  // common models (the same terms in the same order: each row summed from zero, left to right).
+  // PolicySystem::multiply's loop over the compact copy, unrolled for the model's row length
+  // (the same terms in the same order: each row summed from zero, left to right).
   void multiply_compact(const double* x, double* y) const {
-    switch (compact_->row_length) {
-      case 2:
-        return multiply_compact<2>(x, y);
-      case 3:
-        return multiply_compact<3>(x, y);
-      case 4:
-        return multiply_compact<4>(x, y);
-      case 8:
-        return multiply_compact<8>(x, y);
-      case 12:
-        return multiply_compact<12>(x, y);
-      case 16:
-        return multiply_compact<16>(x, y);
-      default:
-        return multiply_compact<0>(x, y);
-    }
+    with_row_length(compact_->row_length,
+                    [&](auto n) { multiply_compact<decltype(n)::value>(x, y); });
   }
 
   // N > 0: every row has N nonzeros, row i's at i·N (no offsets loaded). The gathers x[next[j]]

@@ -3,6 +3,8 @@
 /// The inner product of one transition row with a value vector, the kernel of every sweep.
 
 #include <algorithm>
+#include <type_traits>
+#include <utility>
 
 #include "mdp/model/types.hpp"
 
@@ -40,6 +42,33 @@ inline double row_dot_inside(const double* prob, const StateIndex* next, const d
     acc += prob[j] * x[next[j]];
   }
   return acc;
+}
+
+namespace detail {
+/// The fold behind `with_row_length` over the unrolled lengths `Ns`.
+template <class F, int... Ns>
+decltype(auto) with_row_length(NonzeroIndex n, F& f, std::integer_sequence<int, Ns...>) {
+  using Result = decltype(f(std::integral_constant<int, 0>{}));
+  if constexpr (std::is_void_v<Result>) {
+    if (!((n == Ns && (f(std::integral_constant<int, Ns>{}), true)) || ...))
+      f(std::integral_constant<int, 0>{});
+  } else {
+    Result result{};
+    const bool unrolled =
+        ((n == Ns && (result = f(std::integral_constant<int, Ns>{}), true)) || ...);
+    return unrolled ? result : f(std::integral_constant<int, 0>{});
+  }
+}
+}  // namespace detail
+
+/// Calls `f(std::integral_constant<int, N>{})` with N = n when rows of n nonzeros have an
+/// unrolled kernel (2–6, 8, 12 and 16: the common models), else with N = 0, the general kernel;
+/// returns what `f` returns. The kernels of the sweeps and of policy evaluation take N as a
+/// template parameter: with N > 0 row k's nonzeros start at k·N and the inner product's trip
+/// count is a constant.
+template <class F>
+decltype(auto) with_row_length(NonzeroIndex n, F&& f) {
+  return detail::with_row_length(n, f, std::integer_sequence<int, 2, 3, 4, 5, 6, 8, 12, 16>{});
 }
 
 }  // namespace mdp

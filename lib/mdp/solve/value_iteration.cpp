@@ -8,7 +8,6 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <utility>
 
 #include "mdp/model/error.hpp"
 #include "mdp/solve/blocked_apply.hpp"
@@ -109,28 +108,19 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   return changes;
 }
 
-// The unrolled kernel for the model's row length when there is one (`Ns`), with computed row
-// offsets when the rows per state are uniform too; else the general.
-template <int... Ns>
-std::int64_t jacobi_dispatch(std::integer_sequence<int, Ns...>, const Mdp& m, const double* vin,
-                             std::vector<double>& out, Policy& greedy, bool parallel) {
-  const NonzeroIndex n = m.uniform_row_nonzeros();
-  const bool uniform = m.uniform_rows() > 0;
-  std::int64_t changes = 0;
-  const bool unrolled =
-      ((n == Ns && (changes = uniform ? jacobi_states<Ns, true>(m, vin, out, greedy, parallel)
-                                      : jacobi_states<Ns, false>(m, vin, out, greedy, parallel),
-                    true)) ||
-       ...);
-  return unrolled ? changes : jacobi_states<0, false>(m, vin, out, greedy, parallel);
-}
-
 }  // namespace
 
 std::int64_t bellman_sweep(const Mdp& m, const std::vector<double>& v, std::vector<double>& out,
                            Policy& greedy, bool parallel) {
-  return jacobi_dispatch(std::integer_sequence<int, 2, 3, 4, 5, 6, 8, 12, 16>{}, m, v.data(), out,
-                         greedy, parallel);
+  // The unrolled kernel for the model's row length when there is one, with computed row
+  // offsets when the rows per state are uniform too; else the general.
+  const bool uniform = m.uniform_rows() > 0;
+  return with_row_length(m.uniform_row_nonzeros(), [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    if constexpr (N > 0)
+      if (uniform) return jacobi_states<N, true>(m, v.data(), out, greedy, parallel);
+    return jacobi_states<N, false>(m, v.data(), out, greedy, parallel);
+  });
 }
 
 std::int64_t bellman_sweep(const Mdp& m, const BlockedRows& blocked, const std::vector<double>& v,
