@@ -1,6 +1,7 @@
 // The kernels that use a model's uniform shape (every state A rows, every row n nonzeros, as
 // `random` has): the Jacobi sweep unrolled for n nonzeros, the compact copy of a policy's rows
-// in iterative policy evaluation, and the sampler's tables built on several threads. Each is
+// (`CompactRows`) in the policy system's products and residuals and in iterative policy
+// evaluation, and the sampler's tables built on several threads. Each is
 // checked bit for bit against arithmetic written out here or against the general path.
 
 #include <omp.h>
@@ -12,6 +13,7 @@
 #include "mdp/model/builder.hpp"
 #include "mdp/solve/gauss_seidel.hpp"
 #include "mdp/solve/policy_evaluation.hpp"
+#include "mdp/solve/policy_system.hpp"
 #include "mdp/solve/value_iteration.hpp"
 #include "support/random_mdp.hpp"
 
@@ -209,6 +211,80 @@ TEST_CASE("iterative evaluation through the compact copy of the policy's rows gi
       for (StateIndex s = 0; s < m.num_states(); ++s)
         CHECK(std::abs(compact.value[s] - direct.value[s]) <=
               compact.error_bound + direct.error_bound);
+    }
+  }
+}
+
+TEST_CASE("a policy system's products and residuals read from its compact rows give the same bits",
+          "[solve][uniform]") {
+  // PolicySystem::multiply and residual_bound, from the model and from a CompactRows copy,
+  // against y = x − γ Σ_i w_i Σ_j p_j x[next_j] written out here (each row summed from zero,
+  // left to right, then weighted in the policy's order). Uniform rows of 3 and 8 nonzeros (the
+  // unrolled kernels), 7 (the general one), 1–3 actions per state, and terminal states.
+  struct Case {
+    bool vary_actions;
+    int terminals, successors;
+  };
+  for (const Case c : {Case{false, 0, 3}, Case{false, 0, 8}, Case{false, 0, 7}, Case{true, 0, 4},
+                       Case{false, 2, 8}}) {
+    INFO("vary actions " << c.vary_actions << ", terminals " << c.terminals << ", nonzeros "
+                         << c.successors);
+    mdptest::RandomMdpSpec spec;
+    spec.states = 300;
+    spec.max_actions = 4;
+    spec.vary_actions = c.vary_actions;
+    spec.successors = c.successors;
+    spec.terminals = c.terminals;
+    spec.seed = 23;
+    const Mdp m = mdptest::random_mdp(spec);
+    Policy pi(static_cast<std::size_t>(m.num_states()), kNoRow);
+    StochasticPolicy mixed(static_cast<std::size_t>(m.num_rows()), 0.0);
+    for (StateIndex s = 0; s < m.num_states(); ++s) {
+      if (m.is_terminal(s)) continue;
+      const RowIndex n = m.row_end(s) - m.row_begin(s);
+      pi[s] = m.row_begin(s) + s % n;
+      mixed[m.row_begin(s)] = n > 1 ? 0.75 : 1.0;
+      if (n > 1) mixed[m.row_end(s) - 1] = 0.25;
+    }
+    mdptest::Rng rng(5);
+    std::vector<double> x(static_cast<std::size_t>(m.num_states()));
+    for (double& v : x) v = 20.0 * rng.uniform() - 10.0;
+    for (const bool stochastic : {false, true}) {
+      INFO("stochastic: " << stochastic);
+      const PolicySystem sys = stochastic ? PolicySystem(m, mixed) : PolicySystem(m, pi);
+      const CompactRows rows(sys);
+      std::vector<double> expected(x.size());
+      for (StateIndex s = 0; s < m.num_states(); ++s) {
+        double acc = 0.0;
+        const auto [b, e] = sys.state_range(s);
+        for (std::size_t i = b; i < e; ++i) {
+          const RowIndex k = sys.rows()[i];
+          double row = 0.0;
+          for (NonzeroIndex j = m.nz_begin(k); j < m.nz_end(k); ++j)
+            row += m.probabilities()[j] * x[m.next_states()[j]];
+          acc += sys.weights()[i] * row;
+        }
+        expected[s] = x[s] - m.discount() * acc;
+      }
+      std::vector<double> from_model(x.size()), from_copy(x.size());
+      sys.multiply(x.data(), from_model.data());
+      sys.multiply(x.data(), from_copy.data(), &rows);
+      CHECK(from_model == expected);
+      CHECK(from_copy == expected);
+
+      std::vector<double> r_model(x.size()), r_copy(x.size());
+      const double bound_model = sys.residual_bound(x, &r_model);
+      const double bound_copy = sys.residual_bound(x, &r_copy, false, &rows);
+      CHECK(bound_copy == bound_model);
+      CHECK(r_copy == r_model);
+      double largest = 0.0;
+      for (StateIndex s = 0; s < m.num_states(); ++s) {
+        // The residual r_π − (I − γP_π)x: the same subtraction of the same product.
+        CHECK(r_model[s] == (m.is_terminal(s) ? -x[s] : sys.rhs()[s] - expected[s]));
+        largest = std::max(largest, std::abs(r_model[s]));
+      }
+      CHECK(bound_model >= largest);  // the bound adds the rounding allowance to it
+      CHECK(sys.residual_bound(x, nullptr, true, &rows) == sys.residual_bound(x, nullptr, true));
     }
   }
 }

@@ -11,7 +11,6 @@
 #include "mdp/model/error.hpp"
 #include "mdp/solve/blocked_apply.hpp"
 #include "mdp/solve/parallel.hpp"
-#include "mdp/solve/row_dot.hpp"
 #include "mdp/util/stopwatch.hpp"
 
 namespace mdp {
@@ -116,55 +115,17 @@ double solve_refined(const UmfPackLU& lu, const PolicySystem& sys, const std::ve
 
 // ---- iterative: Jacobi-preconditioned BiCGSTAB -------------------------------------------
 
-// The product y = (I − γP_π) x of BiCGSTAB: `PolicySystem::multiply`, or the same arithmetic
-// through a blocked layout of the policy's rows (entry i of state s is rows()[i], as in the
-// system). The model's successors are strictly increasing in every row, so the blocked order
-// of each row's terms is the model's order and the two give the same bits.
+// The product y = (I − γP_π) x of BiCGSTAB: `PolicySystem::multiply`, from the model or from
+// a compact copy of the policy's rows (`CompactRows`), or the same arithmetic through a blocked
+// layout of the policy's rows (entry i of state s is rows()[i], as in the system). The model's
+// successors are strictly increasing in every row, so the blocked order of each row's terms is
+// the model's order and all three give the same bits.
 //
-// Or through a compact copy of the policy's rows (`CompactRows`), the same terms in the same
-// order as `PolicySystem::multiply`.
-struct CompactRows {
-  std::vector<std::size_t> row_nz;  // per entry i of the system's rows(): its first nonzero here
-  std::vector<StateIndex> next;
-  std::vector<double> prob;
-  NonzeroIndex row_length = 0;  // the model's uniform_row_nonzeros: row i's start at i·n
-};
-
-// Whether iterative evaluation copies the policy's rows out of the model (`CompactRows`): with
-// several actions per state a policy's rows are a fraction of the model's, every A-th row of
-// it, and BiCGSTAB reads them twice per iteration. Copied, they stream contiguously and, up to
-// about 10⁵–10⁶ states, stay in the cache between iterations instead of being fetched from a
-// model several times larger (measured in docs/performance.md: `mdplab learn` on random 10⁵,
-// whose metrics evaluate each run's greedy policy). The copy costs 12 bytes per nonzero of
-// P_π, at most half the model's own transition arrays, and one pass over them.
+// Whether iterative evaluation copies the policy's rows out of the model: when they are at most
+// half of it (`CompactRows::worthwhile`) and the layout is left automatic. The copy costs 12
+// bytes per nonzero of P_π, at most half the model's own transition arrays, and one pass.
 bool use_compact_rows(const PolicySystem& sys, SweepLayout layout) {
-  return layout == SweepLayout::automatic &&
-         2 * sys.nonzeros() <= static_cast<std::size_t>(sys.mdp().num_nonzeros());
-}
-
-CompactRows compact_rows(const PolicySystem& sys) {
-  const Mdp& m = sys.mdp();
-  CompactRows c;
-  const auto& rows = sys.rows();
-  c.row_nz.resize(rows.size() + 1);
-  c.row_nz[0] = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    c.row_nz[i + 1] =
-        c.row_nz[i] + static_cast<std::size_t>(m.nz_end(rows[i]) - m.nz_begin(rows[i]));
-  c.row_length = m.uniform_row_nonzeros();
-  c.next.resize(c.row_nz.back());
-  c.prob.resize(c.row_nz.back());
-  const auto next = m.next_states();
-  const auto prob = m.probabilities();
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto b = static_cast<std::size_t>(m.nz_begin(rows[i]));
-    const std::size_t n = c.row_nz[i + 1] - c.row_nz[i];
-    std::copy_n(next.begin() + static_cast<std::ptrdiff_t>(b), n,
-                c.next.begin() + static_cast<std::ptrdiff_t>(c.row_nz[i]));
-    std::copy_n(prob.begin() + static_cast<std::ptrdiff_t>(b), n,
-                c.prob.begin() + static_cast<std::ptrdiff_t>(c.row_nz[i]));
-  }
-  return c;
+  return layout == SweepLayout::automatic && CompactRows::worthwhile(sys);
 }
 
 class PolicyProduct {
@@ -173,12 +134,8 @@ class PolicyProduct {
                 const CompactRows* compact = nullptr)
       : sys_(sys), blocked_(blocked), compact_(compact) {}
   void operator()(const double* x, double* y) const {
-    if (compact_) {
-      multiply_compact(x, y);
-      return;
-    }
     if (!blocked_) {
-      sys_.multiply(x, y);
+      sys_.multiply(x, y, compact_);
       return;
     }
     const double g = sys_.discount();
@@ -194,41 +151,12 @@ class PolicyProduct {
                       return std::int64_t{0};
                     });
   }
+  // The certified residual (`PolicySystem::residual_bound`), through the compact copy if any.
+  double residual_bound(const std::vector<double>& x, std::vector<double>* r, bool ones) const {
+    return sys_.residual_bound(x, r, ones, compact_);
+  }
 
  private:
-  // PolicySystem::multiply's loop over the compact copy, unrolled for the model's row length
-  // (the same terms in the same order: each row summed from zero, left to right).
-  void multiply_compact(const double* x, double* y) const {
-    with_row_length(compact_->row_length,
-                    [&](auto n) { multiply_compact<decltype(n)::value>(x, y); });
-  }
-
-  // N > 0: every row has N nonzeros, row i's at i·N (no offsets loaded). The gathers x[next[j]]
-  // are prefetched kGatherPrefetch nonzeros ahead, clamped to the copy's end.
-  template <int N>
-  void multiply_compact(const double* x, double* y) const {
-    const CompactRows& c = *compact_;
-    const double g = sys_.discount();
-    const double* w = sys_.weights().data();
-    const std::size_t* row_nz = c.row_nz.data();
-    const StateIndex* next = c.next.data();
-    const double* prob = c.prob.data();
-    const auto last = static_cast<NonzeroIndex>(c.prob.size()) - 1;
-    const StateIndex S = sys_.size();
-#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(sys_.nonzeros()) >= \
-                                              kParallelWork)
-    for (StateIndex s = 0; s < S; ++s) {
-      const auto [b, e] = sys_.state_range(s);
-      double acc = 0.0;
-      for (std::size_t i = b; i < e; ++i) {
-        const auto j0 = static_cast<NonzeroIndex>(N > 0 ? i * N : row_nz[i]);
-        const auto j1 = static_cast<NonzeroIndex>(N > 0 ? (i + 1) * N : row_nz[i + 1]);
-        acc += w[i] * row_dot(prob, next, x, j0, j1, last);
-      }
-      y[s] = x[s] - g * acc;
-    }
-  }
-
   const PolicySystem& sys_;
   const BlockedRows* blocked_;
   const CompactRows* compact_;
@@ -352,7 +280,7 @@ IterativeResult solve_iterative(const PolicySystem& sys, const PolicyProduct& mu
   Workspace ws(n);
   std::vector<std::vector<double>> tmp(8, std::vector<double>(n));
   std::vector<double> r(n), d(n);
-  IterativeResult res{sys.residual_bound(x, &r, ones), 0};
+  IterativeResult res{multiply.residual_bound(x, &r, ones), 0};
   int stalled = 0;
   while (res.bound > target) {
     const double computed = ws.max_abs(r.data());
@@ -365,7 +293,7 @@ IterativeResult solve_iterative(const PolicySystem& sys, const PolicyProduct& mu
     std::vector<double>& trial = tmp[0];
     for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + d[i];
     std::vector<double> r2(n);
-    const double nb = sys.residual_bound(trial, &r2, ones);  // infinite if trial has a NaN
+    const double nb = multiply.residual_bound(trial, &r2, ones);  // infinite if trial has a NaN
     if (nb < res.bound) {
       x.swap(trial);
       r.swap(r2);
@@ -380,7 +308,7 @@ IterativeResult solve_iterative(const PolicySystem& sys, const PolicyProduct& mu
       for (int k = 0; k < kRichardsonSteps && res.bound > target && res.iterations < max_iterations;
            ++k) {
         for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + r[i];
-        const double rb = sys.residual_bound(trial, &r2, ones);
+        const double rb = multiply.residual_bound(trial, &r2, ones);
         ++res.iterations;
         if (!(rb < res.bound)) break;
         x.swap(trial);
@@ -507,7 +435,7 @@ Evaluation evaluate_policy(const PolicySystem& sys, const EvaluationOptions& opt
                       options.sweep.row_block);
     }
     std::optional<CompactRows> compact;
-    if (!blocked && use_compact_rows(sys, options.sweep.layout)) compact = compact_rows(sys);
+    if (!blocked && use_compact_rows(sys, options.sweep.layout)) compact.emplace(sys);
     const PolicyProduct multiply(sys, blocked ? &*blocked : nullptr, compact ? &*compact : nullptr);
     // The norm of the inverse first: 1/(1−γ) when γ < 1, else from τ (needed to know how
     // small the residual must be).

@@ -28,8 +28,8 @@ enum class EvaluationMethod {
   /// Jacobi-preconditioned BiCGSTAB, matrix-free (P_π is never assembled), with iterative
   /// refinement. When the policy's rows are at most half of the model's (several actions
   /// per state) and the layout is `automatic`, they are first copied out of the model into one
-  /// contiguous array (12 bytes per nonzero), which the products then stream; the same terms
-  /// in the same order, so the same bits.
+  /// contiguous array (`CompactRows`, 12 bytes per nonzero), which the products and the
+  /// certified residuals then stream; the same terms in the same order, so the same bits.
   iterative
 };
 

@@ -2,16 +2,87 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "mdp/solve/parallel.hpp"
+#include "mdp/solve/row_dot.hpp"
 
 namespace mdp {
 
 namespace {
 constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;  // unit roundoff u
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Where the nonzeros of entry i of a system's rows() are, and the inner product of that row
+// with x (summed from zero in index order, as every kernel of the solvers). N > 0 when every
+// row of the model has N nonzeros: the offsets are then computed instead of loaded.
+//
+// In the model, at row rows[i]'s nonzeros (scattered: no prefetch, which would fetch the
+// model's next row rather than the policy's).
+template <int N>
+struct ModelRows {
+  const NonzeroIndex* nz;
+  const RowIndex* rows;
+  const StateIndex* next;
+  const double* prob;
+  std::pair<NonzeroIndex, NonzeroIndex> range(std::size_t i) const noexcept {
+    const RowIndex k = rows[i];
+    if constexpr (N > 0)
+      return {static_cast<NonzeroIndex>(k) * N, static_cast<NonzeroIndex>(k + 1) * N};
+    else
+      return {nz[k], nz[k + 1]};
+  }
+  double dot(const double* x, NonzeroIndex b, NonzeroIndex e) const noexcept {
+    double row = 0.0;
+    for (NonzeroIndex j = b; j < e; ++j) row += prob[j] * x[next[j]];
+    return row;
+  }
+};
+
+// In a `CompactRows` copy, at entry i's (contiguous: the gathers are prefetched ahead, as in
+// the sweeps, clamped to the copy's end).
+template <int N>
+struct CopiedRows {
+  const std::size_t* row_nz;
+  const StateIndex* next;
+  const double* prob;
+  NonzeroIndex last;
+  std::pair<NonzeroIndex, NonzeroIndex> range(std::size_t i) const noexcept {
+    if constexpr (N > 0)
+      return {static_cast<NonzeroIndex>(i) * N, static_cast<NonzeroIndex>(i + 1) * N};
+    else
+      return {static_cast<NonzeroIndex>(row_nz[i]), static_cast<NonzeroIndex>(row_nz[i + 1])};
+  }
+  double dot(const double* x, NonzeroIndex b, NonzeroIndex e) const noexcept {
+    return row_dot(prob, next, x, b, e, last);
+  }
+};
 }  // namespace
+
+CompactRows::CompactRows(const PolicySystem& sys) {
+  const Mdp& m = sys.mdp();
+  const auto& rows = sys.rows();
+  row_nz_.resize(rows.size() + 1);
+  row_nz_[0] = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    row_nz_[i + 1] = row_nz_[i] + static_cast<std::size_t>(m.nz_end(rows[i]) - m.nz_begin(rows[i]));
+  next_.resize(row_nz_.back());
+  prob_.resize(row_nz_.back());
+  const auto next = m.next_states();
+  const auto prob = m.probabilities();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto b = static_cast<std::ptrdiff_t>(m.nz_begin(rows[i]));
+    const auto n = static_cast<std::ptrdiff_t>(row_nz_[i + 1] - row_nz_[i]);
+    const auto at = static_cast<std::ptrdiff_t>(row_nz_[i]);
+    std::copy_n(next.begin() + b, n, next_.begin() + at);
+    std::copy_n(prob.begin() + b, n, prob_.begin() + at);
+  }
+}
+
+bool CompactRows::worthwhile(const PolicySystem& sys) noexcept {
+  return 2 * sys.nonzeros() <= static_cast<std::size_t>(sys.mdp().num_nonzeros());
+}
 
 PolicySystem::PolicySystem(const Mdp& m, const Policy& policy) : m_(&m), gamma_(m.discount()) {
   validate_policy(m, policy);
@@ -76,34 +147,60 @@ void PolicySystem::finish() {
   }
 }
 
-void PolicySystem::multiply(const double* x, double* y) const {
+void PolicySystem::multiply(const double* x, double* y, const CompactRows* rows) const {
+  with_row_length(m_->uniform_row_nonzeros(), [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    if (rows)
+      multiply_rows(CopiedRows<N>{rows->row_nz_.data(), rows->next_.data(), rows->prob_.data(),
+                                  static_cast<NonzeroIndex>(rows->prob_.size()) - 1},
+                    x, y);
+    else
+      multiply_rows(ModelRows<N>{m_->row_nonzeros().data(), rows_.data(), m_->next_states().data(),
+                                 m_->probabilities().data()},
+                    x, y);
+  });
+}
+
+template <class Rows>
+void PolicySystem::multiply_rows(const Rows& rows, const double* x, double* y) const {
   const StateIndex S = m_->num_states();
-  const NonzeroIndex* nz = m_->row_nonzeros().data();
-  const StateIndex* next = m_->next_states().data();
-  const double* prob = m_->probabilities().data();
+  const double* w = weights_.data();
   const double g = gamma_;
 #pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(nonzeros_) >= \
                                               kParallelWork)
   for (StateIndex s = 0; s < S; ++s) {
     double acc = 0.0;
     for (std::size_t i = offsets_[s]; i < offsets_[s + 1]; ++i) {
-      const RowIndex k = rows_[i];
-      double row = 0.0;
-      for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) row += prob[j] * x[next[j]];
-      acc += weights_[i] * row;
+      const auto [b, e] = rows.range(i);
+      acc += w[i] * rows.dot(x, b, e);
     }
     y[s] = x[s] - g * acc;
   }
 }
 
 double PolicySystem::residual_bound(const std::vector<double>& x, std::vector<double>* r,
-                                    bool rhs_ones) const {
-  const StateIndex S = m_->num_states();
-  const NonzeroIndex* nz = m_->row_nonzeros().data();
-  const StateIndex* next = m_->next_states().data();
-  const double* prob = m_->probabilities().data();
-  const double g = gamma_;
+                                    bool rhs_ones, const CompactRows* rows) const {
   double* out = r ? r->data() : nullptr;
+  return with_row_length(m_->uniform_row_nonzeros(), [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    if (rows)
+      return residual_bound_rows(
+          CopiedRows<N>{rows->row_nz_.data(), rows->next_.data(), rows->prob_.data(),
+                        static_cast<NonzeroIndex>(rows->prob_.size()) - 1},
+          x, out, rhs_ones);
+    return residual_bound_rows(ModelRows<N>{m_->row_nonzeros().data(), rows_.data(),
+                                            m_->next_states().data(), m_->probabilities().data()},
+                               x, out, rhs_ones);
+  });
+}
+
+template <class Rows>
+double PolicySystem::residual_bound_rows(const Rows& rows, const std::vector<double>& x,
+                                         double* out, bool rhs_ones) const {
+  const StateIndex S = m_->num_states();
+  const StateIndex* next = rows.next;
+  const double* prob = rows.prob;
+  const double g = gamma_;
   double bound = 0.0;
 #pragma omp parallel for schedule(static) \
     reduction(max                         \
@@ -117,9 +214,9 @@ double PolicySystem::residual_bound(const std::vector<double>& x, std::vector<do
     }
     double acc = 0.0, abs_acc = 0.0;
     for (std::size_t i = offsets_[s]; i < offsets_[s + 1]; ++i) {
-      const RowIndex k = rows_[i];
+      const auto [j0, j1] = rows.range(i);
       double row = 0.0, abs_row = 0.0;
-      for (NonzeroIndex j = nz[k]; j < nz[k + 1]; ++j) {
+      for (NonzeroIndex j = j0; j < j1; ++j) {
         row += prob[j] * x[next[j]];
         abs_row += prob[j] * std::abs(x[next[j]]);
       }

@@ -6,20 +6,48 @@
 /// method turns it into a sparse matrix for UMFPACK, the iterative method multiplies by it
 /// without ever storing P_π, and both certify their answer through `residual_bound`.
 
+#include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "mdp/model/policy.hpp"
 
 namespace mdp {
 
+class PolicySystem;
+
+/// The transition rows a `PolicySystem` takes, copied out of the model: entry i of
+/// `PolicySystem::rows()` keeps its successors and probabilities, contiguous and in order.
+///
+/// With several actions per state a policy's rows are a fraction of the model's (every A-th
+/// row of it, scattered), and iterative evaluation reads them twice per BiCGSTAB iteration and
+/// once per certified residual. Copied, they stream contiguously and, up to about 10⁵–10⁶
+/// states, stay in the cache between products (docs/performance.md: `mdplab learn` on random
+/// 10⁵, whose metrics evaluate each run's greedy policy). `PolicySystem::multiply` and
+/// `residual_bound` given the copy add the same terms in the same order as without it, so the
+/// results are the same bits.
+class CompactRows {
+ public:
+  /// Copies the rows of `sys` (12 bytes per nonzero of P_π, one pass over them).
+  explicit CompactRows(const PolicySystem& sys);
+  /// Whether a copy pays: the policy's rows hold at most half of the model's nonzeros.
+  static bool worthwhile(const PolicySystem& sys) noexcept;
+
+ private:
+  friend class PolicySystem;
+  std::vector<std::size_t> row_nz_;  // per entry i of rows(): its first nonzero here
+  std::vector<StateIndex> next_;
+  std::vector<double> prob_;
+};
+
 /// (I − γP_π) v = r_π for a deterministic or stochastic policy π of an `Mdp`.
 ///
 /// Row s of P_π is Σ_a π(a|s) P(·|s,a); entry s of r_π is Σ_a π(a|s) r(s,a). A terminal state
 /// keeps the identity row with right-hand side 0, so its value is exactly 0. The policy is
 /// stored as weighted rows (one row of weight 1 per state for a deterministic policy); the
-/// transitions are read from the model (iterative evaluation may copy the policy's rows into a
-/// compact array: see `EvaluationMethod::iterative`).
+/// transitions are read from the model, or from a `CompactRows` copy of the policy's rows
+/// (iterative evaluation makes one when it pays: see `EvaluationMethod::iterative`).
 class PolicySystem {
  public:
   /// The system of a deterministic policy (validated; throws `InvalidArgument`).
@@ -35,7 +63,8 @@ class PolicySystem {
   double discount() const noexcept { return gamma_; }
 
   /// y = (I − γP_π) x. Parallel over states; the result does not depend on the thread count.
-  void multiply(const double* x, double* y) const;
+  /// With `rows` (a copy of this system's rows) P_π is read from the copy: the same bits.
+  void multiply(const double* x, double* y, const CompactRows* rows = nullptr) const;
 
   /// The right-hand side r_π (0 for terminal states).
   const std::vector<double>& rhs() const noexcept { return b_; }
@@ -47,9 +76,10 @@ class PolicySystem {
   /// state, the worst-case rounding error of computing it (Higham, *Accuracy and Stability of
   /// Numerical Algorithms*, §3.1: a sum of n products carries at most γ_n = nu/(1−nu) relative
   /// error). With `rhs_ones` the right-hand side is 1 on non-terminal states (the
-  /// expected-steps system) instead of r_π.
-  double residual_bound(const std::vector<double>& x, std::vector<double>* r,
-                        bool rhs_ones = false) const;
+  /// expected-steps system) instead of r_π. With `rows` P_π is read from that copy of this
+  /// system's rows: the same bits.
+  double residual_bound(const std::vector<double>& x, std::vector<double>* r, bool rhs_ones = false,
+                        const CompactRows* rows = nullptr) const;
 
   /// With γ = 1: the first state from which the policy never reaches a terminal state (a
   /// backward search from the terminal states over transitions of positive probability), or
@@ -69,6 +99,11 @@ class PolicySystem {
 
  private:
   void finish();
+  template <class Rows>
+  void multiply_rows(const Rows& rows, const double* x, double* y) const;
+  template <class Rows>
+  double residual_bound_rows(const Rows& rows, const std::vector<double>& x, double* out,
+                             bool rhs_ones) const;
 
   const Mdp* m_;
   double gamma_;
