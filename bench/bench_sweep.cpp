@@ -21,6 +21,8 @@
 //
 // BM_SweepJacobiLocal runs the same sweep on a model of the same shape whose successors are near
 // the diagonal, which separates the cost of streaming the matrix from that of scattered gathers.
+// BM_SweepJacobiSpan draws the successors at random from the first 2^span_log2 states only, so
+// that the gathers come from a slice of v of a chosen size: from L1 (span 12) to all of v (20).
 //
 // BM_SolveSweepThreads runs value iteration end to end (ε = 10⁻⁶) three times per iteration, in
 // rotating order so that each sees the same load: with the run-time choice of serial or
@@ -80,9 +82,13 @@ const mdp::Mdp& random_model(long long states) {
 // of the random model; only the gathers v[next[j]] change, from uniformly scattered (the worst
 // case, every one a likely cache miss) to near the diagonal (cache hits). The difference
 // between the two is what the random model's scattered successors cost.
-const mdp::Mdp& local_model(long long states) {
-  static std::map<long long, std::unique_ptr<mdp::Mdp>> cache;
-  auto& slot = cache[states];
+// A model of the random model's shape (states × 4 actions × 8 successors, random
+// probabilities and rewards) with successors from `successors(s, a, rng, out)`, cached by `key`
+// (one at a time).
+template <class Successors>
+const mdp::Mdp& synthetic_model(long long states, const std::string& key, Successors&& successors) {
+  static std::map<std::string, std::unique_ptr<mdp::Mdp>> cache;
+  auto& slot = cache[key];
   if (!slot) {
     cache.clear();
     const auto S = static_cast<mdp::StateIndex>(states);
@@ -97,7 +103,7 @@ const mdp::Mdp& local_model(long long states) {
     for (mdp::StateIndex s = 0; s < S; ++s) {
       for (int a = 0; a < 4; ++a) {
         succ.clear();
-        for (int i = 0; i < 8; ++i) succ.push_back((s + 1 + 8 * a + i) % S);
+        successors(s, a, rng, succ);
         std::sort(succ.begin(), succ.end());
         const auto first = d.probability.size();
         double total = 0.0;
@@ -114,11 +120,40 @@ const mdp::Mdp& local_model(long long states) {
       d.state_rows.push_back(static_cast<mdp::RowIndex>(d.row_action.size()));
     }
     d.discount = 0.95;
-    d.name = "local";
-    cache[states] = std::make_unique<mdp::Mdp>(mdp::Mdp(std::move(d)));
-    return *cache[states];
+    d.name = key;
+    cache[key] = std::make_unique<mdp::Mdp>(mdp::Mdp(std::move(d)));
+    return *cache[key];
   }
   return *slot;
+}
+
+// Local successors: row (s, a) goes to s+1+8a .. s+8+8a (mod S). It streams exactly the bytes
+// of the random model; only the gathers v[next[j]] change, from uniformly scattered (the worst
+// case, every one a likely cache miss) to near the diagonal (cache hits). The difference
+// between the two is what the random model's scattered successors cost.
+const mdp::Mdp& local_model(long long states) {
+  return synthetic_model(
+      states, "local:" + std::to_string(states),
+      [states](mdp::StateIndex s, int a, mdp::Rng&, auto& out) {
+        for (int i = 0; i < 8; ++i)
+          out.push_back(static_cast<mdp::StateIndex>((s + 1 + 8 * a + i) % states));
+      });
+}
+
+// Successors drawn uniformly (8 distinct per row) from the first 2^span_log2 states only: the
+// same stream, with the gathers confined to a slice of v of 8·2^span_log2 bytes — from the L1
+// cache (2¹² states, 32 KB) through L2 (2¹⁶, 512 KB) to all of v (2²⁰ ≥ 10⁶ states, as the
+// random model). Which cache level the gathers come from, and what that costs one core.
+const mdp::Mdp& span_model(long long states, int span_log2) {
+  const long long span = std::min(states, 1LL << span_log2);
+  return synthetic_model(
+      states, "span:" + std::to_string(states) + ":" + std::to_string(span),
+      [span](mdp::StateIndex, int, mdp::Rng& rng, auto& out) {
+        while (out.size() < 8) {
+          const auto t = static_cast<mdp::StateIndex>(rng.uniform() * static_cast<double>(span));
+          if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+        }
+      });
 }
 
 double streamed_bytes(const mdp::Mdp& m) {
@@ -150,10 +185,15 @@ double median(std::vector<double> x) {
 
 enum class SweepKind { jacobi, jacobi_blocked, jacobi_forced, gauss_seidel };
 
-void sweep_benchmark(benchmark::State& state, SweepKind kind, bool local = false) {
+// The model a sweep benchmark runs on.
+enum class ModelKind { random, local, span };
+
+void sweep_benchmark(benchmark::State& state, SweepKind kind, ModelKind model = ModelKind::random) {
   const long long S = state.range(0);
   const int threads = static_cast<int>(state.range(1));
-  const mdp::Mdp& m = local ? local_model(S) : random_model(S);
+  const mdp::Mdp& m = model == ModelKind::local  ? local_model(S)
+                      : model == ModelKind::span ? span_model(S, static_cast<int>(state.range(2)))
+                                                 : random_model(S);
   // The blocked layout as value_iteration builds it, with the block sizes of the arguments
   // (log2 of the column block in states and of the row block in rows; 0 for the defaults).
   std::optional<mdp::BlockedRows> blocked;
@@ -224,7 +264,10 @@ void BM_SweepJacobiCrossover(benchmark::State& s) {
   sweep_benchmark(s, SweepKind::jacobi_forced);
 }
 void BM_SweepJacobiLocal(benchmark::State& s) {
-  sweep_benchmark(s, SweepKind::jacobi, true);
+  sweep_benchmark(s, SweepKind::jacobi, ModelKind::local);
+}
+void BM_SweepJacobiSpan(benchmark::State& s) {
+  sweep_benchmark(s, SweepKind::jacobi, ModelKind::span);
 }
 
 double sweep_bench_load_average() {
@@ -338,6 +381,12 @@ BENCHMARK(BM_SweepJacobiLocal)
     ->Args({1'000'000, 1})
     ->Args({1'000'000, 2})
     ->ArgNames({"states", "threads"})
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepJacobiSpan)
+    ->ArgsProduct({{1'000'000}, {1}, {12, 16, 18, 20}})
+    ->ArgNames({"states", "threads", "span_log2"})
     ->UseRealTime()
     ->MinTime(1.0)
     ->Unit(benchmark::kMillisecond);
