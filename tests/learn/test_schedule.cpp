@@ -64,6 +64,46 @@ TEST_CASE("greedy ties are broken uniformly at random", "[learn][exploration]") 
   CHECK(rng() == copy());
 }
 
+TEST_CASE("greedy_action is the running argmax with random tie-breaking, draw for draw",
+          "[learn][exploration]") {
+  // The rule as a running argmax, written out here: a strictly larger value restarts the count,
+  // an equal one adds a tie; m > 1 ties cost one below(m) draw and take the r-th tied action.
+  const auto reference = [](const std::vector<double>& q, mdp::Rng& rng) {
+    double best = q[0];
+    int first = 0, ties = 1;
+    for (int a = 1; a < static_cast<int>(q.size()); ++a) {
+      if (q[a] > best)
+        best = q[a], first = a, ties = 1;
+      else if (q[a] == best)
+        ++ties;
+    }
+    if (ties == 1) return first;
+    auto r = static_cast<int>(rng.below(static_cast<std::uint64_t>(ties)));
+    for (int a = first;; ++a)
+      if (q[a] == best && r-- == 0) return a;
+  };
+  const double nan = std::nan("");
+  std::vector<std::vector<double>> rows{
+      {0.0, -0.0, 0.0, -0.0},  // signed zeros are equal: four ties
+      {-0.0, 0.0},
+      {nan, 1.0, 2.0},       // NaN first: nothing equals it, action 0 and no draw
+      {1.0, nan, 1.0, 0.5},  // a later NaN is passed over
+      {2.0},
+      {-1.0, -1.0, -3.0, -1.0, -2.0}};
+  // And many rows of 1-6 values from a small set, so that ties are frequent.
+  mdp::Rng values(77);
+  for (int i = 0; i < 5000; ++i) {
+    std::vector<double> q(1 + values.below(6));
+    for (double& x : q) x = static_cast<double>(values.below(4)) - 1.5;
+    rows.push_back(std::move(q));
+  }
+  mdp::Rng rng(5), rng_ref(5);
+  for (const auto& q : rows) {
+    CHECK(mdp::greedy_action(q, rng) == reference(q, rng_ref));
+    CHECK(rng() == rng_ref());  // the same draws were taken
+  }
+}
+
 TEST_CASE("epsilon-greedy and softmax select with the probabilities they report",
           "[learn][exploration]") {
   const std::vector<double> q{0.5, 2.0, 2.0, -1.0};

@@ -12,22 +12,34 @@
 
 namespace mdp {
 
+/// max_a q(a) (q(0) when it is NaN; a later NaN is passed over).
+inline double max_value(std::span<const double> q) noexcept {
+  double best = q[0];
+  for (std::size_t a = 1; a < q.size(); ++a) best = q[a] > best ? q[a] : best;
+  return best;
+}
+
 /// **Tie-breaking.** A learner's behaviour breaks ties between equal greedy values uniformly at
 /// random with the run's generator (one `below(m)` draw when m > 1 actions tie, none
 /// otherwise): breaking them by index would bias early exploration towards the first action.
 /// Ties are exact equality. The greedy policy a learner *reports* (`Learner::greedy_actions`)
 /// takes the first maximising action, so reports are deterministic functions of the values.
 inline int greedy_action(std::span<const double> q, Rng& rng) noexcept {
+  // The maximum first, then its first index and its ties in one backward pass of selects: no
+  // branch depends on the values. A running argmax branches on every comparison, and on
+  // learned values those branches are coin flips (a mispredicted one costs ~15 cycles: it was
+  // the largest part of a Q-learning step on a cache-resident model). The same action and the
+  // same draws as the running argmax: the elements equal to the final maximum are exactly the
+  // ties it counts, and when q(0) is NaN (nothing equals it) action 0 is taken, as it was.
   const int n = static_cast<int>(q.size());
-  double best = q[0];
-  int first = 0, ties = 1;
-  for (int a = 1; a < n; ++a) {
-    if (q[a] > best)
-      best = q[a], first = a, ties = 1;
-    else if (q[a] == best)
-      ++ties;
+  const double best = max_value(q);
+  int first = 0, ties = 0;
+  for (int a = n - 1; a >= 0; --a) {
+    const bool tie = q[a] == best;
+    first = tie ? a : first;
+    ties += tie;
   }
-  if (ties == 1) return first;
+  if (ties <= 1) return first;
   // The r-th of the tied actions, r uniform.
   auto r = static_cast<int>(rng.below(static_cast<std::uint64_t>(ties)));
   for (int a = first;; ++a)
@@ -40,13 +52,6 @@ inline int first_greedy_action(std::span<const double> q) noexcept {
   int best = 0;
   for (int a = 1; a < static_cast<int>(q.size()); ++a)
     if (q[a] > q[best]) best = a;
-  return best;
-}
-
-/// max_a q(a).
-inline double max_value(std::span<const double> q) noexcept {
-  double best = q[0];
-  for (std::size_t a = 1; a < q.size(); ++a) best = q[a] > best ? q[a] : best;
   return best;
 }
 
