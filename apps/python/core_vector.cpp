@@ -308,6 +308,7 @@ void bind_vector_learning(py::module_& m) {
             d["mean_length"] = g.mean_length;
             d["terminated_rate"] = g.terminated_rate;
             d["success_rate"] = g.success_rate;
+            d["termination"] = mdp::to_string(env->termination_meaning());
             return d;
           },
           py::arg("episodes"), py::arg("rng"));

@@ -157,6 +157,7 @@ class StepByStep(unittest.TestCase):
         self.assertEqual(g["mean_length"], final["mean_length"])
         # Cart-pole's termination is the pole falling: the episodes that lasted are the successes.
         self.assertEqual(g["terminated_rate"], final["terminated_rate"])
+        self.assertEqual(g["termination"], "failure")
         self.assertAlmostEqual(g["success_rate"], 1.0 - g["terminated_rate"], places=12)
         q = learner.action_values(probe)
         self.assertEqual(learner.greedy_action(probe), int(np.argmax(q)))

@@ -32,6 +32,19 @@ enum class TerminationMeaning {
   neutral,  ///< neither, or not known (a tabular model behind a vector adapter): no success rate
 };
 
+/// The name of `t` in reports and bindings: "goal", "failure" or "neutral".
+constexpr const char* to_string(TerminationMeaning t) noexcept {
+  switch (t) {
+    case TerminationMeaning::goal:
+      return "goal";
+    case TerminationMeaning::failure:
+      return "failure";
+    case TerminationMeaning::neutral:
+      break;
+  }
+  return "neutral";
+}
+
 /// A task with observations in ℝⁿ (n = `observation_size()`) and the same actions
 /// `0 .. num_actions()-1` in every non-terminal observation (Gymnasium's `Box` observation
 /// space and `Discrete` action space).

@@ -31,18 +31,6 @@ FinalGreedy final_greedy(const VectorRunResult& result) {
 
 namespace {
 
-const char* termination_name(TerminationMeaning t) {
-  switch (t) {
-    case TerminationMeaning::goal:
-      return "goal";
-    case TerminationMeaning::failure:
-      return "failure";
-    case TerminationMeaning::neutral:
-      break;
-  }
-  return "neutral";
-}
-
 // What a success is on the task, for the text report; empty for a neutral task.
 std::string success_meaning(const VectorEnvironment& env) {
   switch (env.termination_meaning()) {
@@ -195,7 +183,7 @@ nlohmann::json vector_learn_json(const VectorLearnReport& r) {
            {"source", r.info->source},
            {"problem", r.problem},
            {"task", r.env->name()},
-           {"termination", termination_name(r.env->termination_meaning())},
+           {"termination", mdp::to_string(r.env->termination_meaning())},
            {"settings", settings},
            {"features", r.features},
            {"seed", r.seed},
