@@ -32,6 +32,26 @@ Mdp uniform_model(StateIndex states, int actions, int successors, std::uint64_t 
   return mdptest::random_mdp(spec);
 }
 
+// The shapes the kernels must handle: rows and nonzeros uniform or not, terminal states.
+struct Case {
+  bool vary_actions;  // states have 1..max_actions actions (rows not uniform)
+  int terminals;      // the last states are terminal (no rows)
+  int successors;     // nonzeros per row
+};
+
+Mdp case_model(const Case& c, StateIndex states, int max_actions, double discount,
+               std::uint64_t seed) {
+  mdptest::RandomMdpSpec spec;
+  spec.states = states;
+  spec.max_actions = max_actions;
+  spec.vary_actions = c.vary_actions;
+  spec.terminals = c.terminals;
+  spec.successors = c.successors;
+  spec.discount = discount;
+  spec.seed = seed;
+  return mdptest::random_mdp(spec);
+}
+
 // One Jacobi backup of every state, in the model's order, in double precision: the sum the
 // sweep must reproduce exactly (row terms added left to right, then r + γ·sum).
 std::vector<double> backup_written_out(const Mdp& m, const std::vector<double>& v) {
@@ -129,22 +149,10 @@ TEST_CASE("the Gauss-Seidel sweep gives the written-out in-place backup's bits",
           "[solve][uniform]") {
   // Uniform rows and nonzeros (offsets computed), uniform nonzeros only (1..3 actions), a
   // terminal state (rows loaded), and a row length without an unrolled kernel (7).
-  struct Case {
-    bool vary_actions;
-    int terminals, successors;
-  };
   for (const Case c : {Case{false, 0, 8}, Case{true, 0, 8}, Case{false, 1, 4}, Case{false, 0, 7}}) {
     INFO("vary actions " << c.vary_actions << ", terminals " << c.terminals << ", nonzeros "
                          << c.successors);
-    mdptest::RandomMdpSpec spec;
-    spec.states = 40;
-    spec.max_actions = 3;
-    spec.vary_actions = c.vary_actions;
-    spec.terminals = c.terminals;
-    spec.successors = c.successors;
-    spec.discount = 0.9;
-    spec.seed = 7;
-    const Mdp m = mdptest::random_mdp(spec);
+    const Mdp m = case_model(c, 40, 3, 0.9, 7);
     std::vector<double> v(40);
     mdptest::Rng rng(3);
     for (double& x : v) x = 10.0 * (rng.uniform() - 0.5);
@@ -221,22 +229,11 @@ TEST_CASE("a policy system's products and residuals read from its compact rows g
   // against y = x − γ Σ_i w_i Σ_j p_j x[next_j] written out here (each row summed from zero,
   // left to right, then weighted in the policy's order). Uniform rows of 3 and 8 nonzeros (the
   // unrolled kernels), 7 (the general one), 1–3 actions per state, and terminal states.
-  struct Case {
-    bool vary_actions;
-    int terminals, successors;
-  };
   for (const Case c : {Case{false, 0, 3}, Case{false, 0, 8}, Case{false, 0, 7}, Case{true, 0, 4},
                        Case{false, 2, 8}}) {
     INFO("vary actions " << c.vary_actions << ", terminals " << c.terminals << ", nonzeros "
                          << c.successors);
-    mdptest::RandomMdpSpec spec;
-    spec.states = 300;
-    spec.max_actions = 4;
-    spec.vary_actions = c.vary_actions;
-    spec.successors = c.successors;
-    spec.terminals = c.terminals;
-    spec.seed = 23;
-    const Mdp m = mdptest::random_mdp(spec);
+    const Mdp m = case_model(c, 300, 4, 0.9, 23);
     Policy pi(static_cast<std::size_t>(m.num_states()), kNoRow);
     StochasticPolicy mixed(static_cast<std::size_t>(m.num_rows()), 0.0);
     for (StateIndex s = 0; s < m.num_states(); ++s) {
