@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,7 +56,7 @@ inline constexpr const char* kFaultAllocRankVariable = "MDPLAB_FAULT_ALLOC_RANK"
 /// since ranks own contiguous blocks); the other ranks get an empty vector. One `MPI_Gatherv`
 /// when the total fits MPI's int counts; past `max_message` entries in all (2³¹ − 1 by default;
 /// a test lowers it) each rank sends its entries in messages of at most that many.
-std::vector<double> gather_values_to_root(const std::vector<double>& mine,
-                                          std::int64_t max_message = 2147483647);
+std::vector<double> gather_values_to_root(
+    const std::vector<double>& mine, std::int64_t max_message = std::numeric_limits<int>::max());
 
 }  // namespace mdp::distributed

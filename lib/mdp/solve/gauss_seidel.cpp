@@ -55,8 +55,7 @@ std::int64_t gauss_seidel_states(const Mdp& m, std::vector<double>& v, Policy& g
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     for (RowIndex k = b; k < e; ++k) {
-      const NonzeroIndex j = N > 0 ? static_cast<NonzeroIndex>(k) * N : nz[k];
-      const NonzeroIndex j_end = N > 0 ? j + N : nz[k + 1];
+      const auto [j, j_end] = row_range<N>(nz, k);
       const double q = r[k] + gamma * row_dot(prob, next, val, j, j_end, last);
       if (q > best) {
         best = q;

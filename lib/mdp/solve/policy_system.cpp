@@ -27,11 +27,7 @@ struct ModelRows {
   const StateIndex* next;
   const double* prob;
   std::pair<NonzeroIndex, NonzeroIndex> range(std::size_t i) const noexcept {
-    const RowIndex k = rows[i];
-    if constexpr (N > 0)
-      return {static_cast<NonzeroIndex>(k) * N, static_cast<NonzeroIndex>(k + 1) * N};
-    else
-      return {nz[k], nz[k + 1]};
+    return row_range<N>(nz, rows[i]);
   }
   double dot(const double* x, NonzeroIndex b, NonzeroIndex e) const noexcept {
     double row = 0.0;
@@ -49,10 +45,7 @@ struct CopiedRows {
   const double* prob;
   NonzeroIndex last;
   std::pair<NonzeroIndex, NonzeroIndex> range(std::size_t i) const noexcept {
-    if constexpr (N > 0)
-      return {static_cast<NonzeroIndex>(i) * N, static_cast<NonzeroIndex>(i + 1) * N};
-    else
-      return {static_cast<NonzeroIndex>(row_nz[i]), static_cast<NonzeroIndex>(row_nz[i + 1])};
+    return row_range<N>(row_nz, static_cast<std::int64_t>(i));
   }
   double dot(const double* x, NonzeroIndex b, NonzeroIndex e) const noexcept {
     return row_dot(prob, next, x, b, e, last);

@@ -3,6 +3,7 @@
 /// The inner product of one transition row with a value vector, the kernel of every sweep.
 
 #include <algorithm>
+#include <cstdint>
 #include <type_traits>
 #include <utility>
 
@@ -42,6 +43,18 @@ inline double row_dot_inside(const double* prob, const StateIndex* next, const d
     acc += prob[j] * x[next[j]];
   }
   return acc;
+}
+
+/// The nonzeros [first, end) of row k, from the row offsets `offsets` (offsets[k] …
+/// offsets[k + 1]: the model's `row_nonzeros`, or a copy's) or, when every row has N > 0
+/// nonzeros, computed as k·N … (k + 1)·N without a load. The one place the kernels take a row's
+/// extent from.
+template <int N, class Offset>
+std::pair<NonzeroIndex, NonzeroIndex> row_range(const Offset* offsets, std::int64_t k) noexcept {
+  if constexpr (N > 0)
+    return {static_cast<NonzeroIndex>(k) * N, static_cast<NonzeroIndex>(k + 1) * N};
+  else
+    return {static_cast<NonzeroIndex>(offsets[k]), static_cast<NonzeroIndex>(offsets[k + 1])};
 }
 
 namespace detail {

@@ -64,12 +64,6 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
   const double* prob = m.probabilities().data();
   const double* r = m.expected_rewards().data();
   const NonzeroIndex last = m.num_nonzeros() - 1;
-  const auto nz_begin = [nz](RowIndex k) {
-    if constexpr (N > 0)
-      return static_cast<NonzeroIndex>(k) * N;
-    else
-      return nz[k];
-  };
   std::int64_t changes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : changes) if (parallel)
   for (StateIndex s = 0; s < S; ++s) {
@@ -88,9 +82,9 @@ std::int64_t jacobi_states(const Mdp& m, const double* vin, std::vector<double>&
     double best = -std::numeric_limits<double>::infinity();
     RowIndex best_row = b;
     // Whether every prefetch of this state's rows stays inside the model (no clamp needed).
-    const bool inside = nz_begin(e) + kGatherPrefetch <= last + 1;
+    const bool inside = row_range<N>(nz, e - 1).second + kGatherPrefetch <= last + 1;
     for (RowIndex k = b; k < e; ++k) {
-      const NonzeroIndex j = nz_begin(k), j_end = N > 0 ? j + N : nz[k + 1];
+      const auto [j, j_end] = row_range<N>(nz, k);
       const double d = inside ? row_dot_inside(prob, next, vin, j, j_end)
                               : row_dot(prob, next, vin, j, j_end, last);
       const double q = r[k] + gamma * d;

@@ -44,10 +44,6 @@ std::string success_meaning(const VectorEnvironment& env) {
   return "";
 }
 
-}  // namespace
-
-namespace {
-
 std::string vlr_settings_text(const VectorLearnReport& r) {
   std::string s;
   for (const auto& p : r.info->parameters) {
