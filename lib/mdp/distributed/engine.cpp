@@ -280,12 +280,16 @@ double Engine::residual_bound_mixed(Vec x, const std::vector<double>& weights, d
 
 std::vector<double> Engine::q_of(const std::vector<double>& value) {
   OwnedVec x;
+  make_vec(value, x);
+  return q_values(x);
+}
+
+void Engine::make_vec(const std::vector<double>& value, OwnedVec& x) {
   MDP_PETSC(VecDuplicate(v_, x.out()));
   PetscScalar* a = nullptr;
   MDP_PETSC(VecGetArray(x, &a));
   std::copy(value.begin(), value.end(), a);
   MDP_PETSC(VecRestoreArray(x, &a));
-  return q_values(x);
 }
 
 std::vector<double> Engine::local_values(Vec x) {

@@ -103,6 +103,10 @@ class Engine {
   /// The owned entries of x.
   std::vector<double> local_values(Vec x);
 
+  /// A new vector `x` (of this engine's layout) holding the owned entries `value`: the inverse
+  /// of `local_values`.
+  void make_vec(const std::vector<double>& value, OwnedVec& x);
+
   /// out = r_π + γ P_π in.
   void policy_backup(Vec in, Vec out);
 

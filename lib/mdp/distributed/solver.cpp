@@ -223,13 +223,7 @@ DistributedSolution solve(const StateBlock& block, const DistributedOptions& opt
   std::vector<double> q;
   // The optimal-action sets and Q come from the returned values, as in the serial reports.
   OwnedVec mid;
-  MDP_PETSC(VecDuplicate(v, mid.out()));
-  {
-    PetscScalar* a = nullptr;
-    MDP_PETSC(VecGetArray(mid, &a));
-    std::copy(value.begin(), value.end(), a);
-    MDP_PETSC(VecRestoreArray(mid, &a));
-  }
+  e.make_vec(value, mid);
   out.optimal_tolerance =
       e.optimal_rows(mid, sol.error_bound, counts, rows, so.compute_q ? &q : nullptr);
   rep.seconds_in_bellman = e.seconds_in_bellman;
